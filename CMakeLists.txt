@@ -1,0 +1,41 @@
+cmake_minimum_required(VERSION 3.20)
+project(swarm LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+# -march=native makes the binary fast on the machine that built it and possibly illegal elsewhere;
+# wheels meant to be copied to other machines are built with -DSWARM_PORTABLE=ON.
+option(SWARM_PORTABLE "Build portable binaries (no -march=native)" OFF)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O3)
+  if(NOT SWARM_PORTABLE)
+    add_compile_options(-march=native)
+  endif()
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(ccd REQUIRED)
+find_package(fcl REQUIRED)
+
+# The engine: a static library with no Python dependency.
+file(GLOB_RECURSE SWARM_ENGINE_SOURCES CONFIGURE_DEPENDS cpp/src/*.cc)
+add_library(swarm_engine STATIC ${SWARM_ENGINE_SOURCES})
+target_include_directories(swarm_engine PUBLIC cpp/include PRIVATE cpp/src)
+target_link_libraries(swarm_engine PUBLIC Eigen3::Eigen fcl ccd)
+
+# The Python extension: the only code that includes pybind11.
+if(SKBUILD)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG REQUIRED)
+  file(GLOB SWARM_BINDING_SOURCES CONFIGURE_DEPENDS cpp/bindings/*.cc)
+  pybind11_add_module(_core ${SWARM_BINDING_SOURCES})
+  target_include_directories(_core PRIVATE cpp/src)
+  target_link_libraries(_core PRIVATE swarm_engine)
+  install(TARGETS _core DESTINATION swarm)
+endif()

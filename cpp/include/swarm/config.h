@@ -1,0 +1,59 @@
+// What the Python mission layer hands to `compile`: a validated, typed description of one mission.
+// C++ never parses mission files; these structs are filled by the bindings.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "swarm/params.h"
+
+namespace swarm {
+
+struct PluginConfig {
+  std::string name;
+  ParamValues params;
+};
+
+struct TeamConfig {
+  std::string name;
+  std::array<int, 3> colour{0, 0, 0};
+  std::array<double, 3> base{0, 0, 0};
+  double base_radius = 25.0;
+};
+
+struct GroupConfig {
+  std::string team;
+  int count = 0;
+  std::array<double, 3> spawn_lo{0, 0, 0};
+  std::array<double, 3> spawn_hi{0, 0, 0};
+  double heading = 0.0;      // rad, ENU, 0 = +x
+  double speed = 0.0;        // m/s
+  double min_spacing = 5.0;  // m; spawns closer than this to an earlier agent are re-drawn
+  PluginConfig motion;
+  PluginConfig controller;
+  PluginConfig autonomy;
+  std::string policy;  // name of a policy block, for autonomies that run one
+};
+
+struct PolicyConfig {
+  std::string name;
+  std::vector<int> layers;
+  std::string activation = "tanh";
+};
+
+struct MissionConfig {
+  std::string name;
+  double dt = 0.1;
+  double duration = 200.0;
+  uint64_t seed = 0;
+  std::vector<PluginConfig> end_conditions;
+  std::vector<TeamConfig> teams;
+  std::vector<GroupConfig> groups;
+  std::vector<PluginConfig> interactions;
+  PluginConfig metric;
+  std::vector<PolicyConfig> policies;
+};
+
+}  // namespace swarm

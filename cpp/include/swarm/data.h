@@ -1,0 +1,74 @@
+// Everything that changes during one episode, as flat arrays indexed by agent row (column = agent).
+// make_data sizes every buffer once; reset and step never allocate.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "swarm/model.h"
+#include "swarm/rng.h"
+
+namespace swarm {
+
+// The fixed command columns that autonomy and safety write and controllers read.
+struct Commands {
+  Eigen::ArrayXd heading;      // (n) desired heading, rad ENU
+  Eigen::ArrayXd altitude;     // (n) desired altitude, m
+  Eigen::ArrayXd speed;        // (n) desired speed, m/s
+  Eigen::Matrix3Xd target;     // (3 x n) goal point, valid where has_target
+  std::vector<uint8_t> has_target;  // (n)
+  std::vector<uint8_t> fire;        // (n) request to fire this step
+};
+
+enum class EventType : int { Shot = 0, Kill = 1, GroundCollision = 2, MidairCollision = 3, BaseHit = 4 };
+
+// One thing that happened during a step. `a` is the actor (shooter, killer, colliding or attacking
+// agent); `b` the other agent or -1; `team` the base's team for base hits.
+struct Event {
+  EventType type;
+  double time;
+  int a;
+  int b;
+  int team;
+  bool hit;
+};
+
+struct TeamStats {
+  int kills = 0;
+  int losses = 0;
+  int base_hits = 0;
+  int ground_collisions = 0;
+  int midair_collisions = 0;
+  int shots = 0;
+  int hits = 0;
+  int survivors = 0;
+  int nonfinite = 0;
+  double score = 0.0;
+};
+
+struct Data {
+  double time = 0.0;
+  int steps = 0;
+  bool done = false;
+  Eigen::Matrix3Xd pos;  // (3 x n) m, ENU
+  Eigen::Matrix3Xd vel;  // (3 x n) m/s, ENU
+  Eigen::Matrix3Xd att;  // (3 x n) roll, pitch, yaw, rad
+  Eigen::Matrix3Xd prev_pos;  // (3 x n) positions before this step's motion, for swept tests
+  std::vector<uint8_t> alive;   // (n)
+  std::vector<uint8_t> failed;  // (n) removed because its state became non-finite
+  Eigen::MatrixXd motion_state;      // (motion_state_size x n)
+  Eigen::MatrixXd controller_state;  // (controller_state_size x n)
+  Eigen::MatrixXd autonomy_state;    // (autonomy_state_size x n)
+  Eigen::MatrixXd controls;          // (control_size x n) actuator controls
+  Commands cmd;
+  std::vector<Rng> agent_rng;  // (n) one stream per agent, keyed by (group, index in group)
+  std::vector<Event> events;   // this step's events; capacity reserved by make_data
+  std::vector<TeamStats> stats;  // (n_team) running totals
+  std::vector<int> scratch_index;  // (n) work space for broadphase sorts
+};
+
+Data make_data(const Model& model);
+
+}  // namespace swarm

@@ -1,0 +1,36 @@
+// The episode engine: reset per seed, then a fixed-order step that allocates nothing.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "swarm/data.h"
+#include "swarm/model.h"
+
+namespace swarm {
+
+void reset(const Model& model, Data& data, uint64_t seed);
+
+// sense -> autonomy -> controller -> motion -> non-finite check -> interactions -> end conditions.
+void step(const Model& model, Data& data);
+
+// Collects the trajectory and events of one episode for replays. Buffers grow only while recording.
+struct Recorder {
+  std::vector<double> t;
+  std::vector<double> pos, vel, att;  // (T x n x 3) flattened
+  std::vector<uint8_t> alive;         // (T x n)
+  std::vector<Event> events;
+  void reserve(const Model& model);
+  void capture(const Model& model, const Data& data);
+};
+
+// Resets, steps until an end condition holds, then scores. Records when `recorder` is not null.
+void run_episode(const Model& model, Data& data, uint64_t seed, Recorder* recorder);
+
+// Agent removal with the bookkeeping every interaction needs (events, team statistics).
+void remove_agent(const Model& model, Data& data, int row);
+void record_ground_collision(const Model& model, Data& data, int row);
+void record_midair_collision(const Model& model, Data& data, int a, int b);
+void record_base_hit(const Model& model, Data& data, int row, int base_team);
+
+}  // namespace swarm

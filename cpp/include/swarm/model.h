@@ -1,0 +1,69 @@
+// The compiled, immutable description of a mission: sizes, per-agent constants and plugin instances.
+// Built once by compile(); shared read-only by every episode and thread.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "swarm/config.h"
+#include "swarm/plugin.h"
+
+namespace swarm {
+
+struct Team {
+  std::string name;
+  std::array<uint8_t, 3> colour{0, 0, 0};
+  Eigen::Vector3d base = Eigen::Vector3d::Zero();
+  double base_radius = 25.0;
+};
+
+// A group of agents of one team sharing spawn rules and plugins; its rows are [begin, end).
+struct Group {
+  int team = 0;
+  int begin = 0;
+  int end = 0;
+  Eigen::Vector3d spawn_lo = Eigen::Vector3d::Zero();
+  Eigen::Vector3d spawn_hi = Eigen::Vector3d::Zero();
+  double heading = 0.0;
+  double speed = 0.0;
+  double min_spacing = 5.0;
+  std::string motion_name;
+  std::unique_ptr<const MotionModel> motion;
+  std::unique_ptr<const Controller> controller;
+  std::unique_ptr<const Autonomy> autonomy;
+};
+
+struct Model {
+  std::string name;
+  double dt = 0.1;
+  int max_steps = 0;
+  uint64_t seed = 0;
+  int n_agent = 0;
+  std::vector<Team> teams;
+  std::vector<Group> groups;
+  std::vector<int> agent_team;    // (n_agent)
+  std::vector<int> agent_group;   // (n_agent)
+  std::vector<double> agent_radius;  // (n_agent) collision sphere radius, m
+  // Widest per-agent state over all groups, so Data can hold one column per agent.
+  int motion_state_size = 0;
+  int controller_state_size = 0;
+  int autonomy_state_size = 0;
+  int control_size = 0;
+  std::vector<std::unique_ptr<const Interaction>> interactions;
+  std::vector<std::unique_ptr<const EndCondition>> end_conditions;
+  std::unique_ptr<const Metric> metric;
+  std::vector<PolicyConfig> policies;
+
+  // The enemy base nearest to `p` for an agent of `team`, or nullptr with a single team.
+  const Team* nearest_enemy_base(int team, const Eigen::Vector3d& p) const;
+};
+
+// Throws std::invalid_argument naming the offending part of the configuration.
+std::shared_ptr<const Model> compile(const MissionConfig& config);
+
+}  // namespace swarm

@@ -1,0 +1,109 @@
+// compile(): MissionConfig -> immutable Model. All checks that need the registry happen here once.
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "swarm/model.h"
+#include "swarm/registry.h"
+
+namespace swarm {
+namespace {
+
+constexpr int kMaxTeams = 64;  // fixed-size per-team scratch arrays in plugins
+
+template <typename Kind>
+std::unique_ptr<const Kind> instantiate(PluginKind kind, const PluginConfig& config) {
+  const PluginInfo& info = find_plugin(kind, config.name);
+  std::unique_ptr<Plugin> plugin = info.make(Params(config.name, info.params, config.params));
+  auto* typed = dynamic_cast<Kind*>(plugin.get());
+  if (!typed) throw std::logic_error("plugin '" + config.name + "' is registered under the wrong kind");
+  plugin.release();
+  return std::unique_ptr<const Kind>(typed);
+}
+
+Eigen::Vector3d vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
+
+int team_index(const std::vector<Team>& teams, const std::string& name) {
+  for (size_t t = 0; t < teams.size(); ++t)
+    if (teams[t].name == name) return static_cast<int>(t);
+  throw std::invalid_argument("entity group names unknown team '" + name + "'");
+}
+
+void add_group(Model& model, const GroupConfig& g) {
+  Group group;
+  group.team = team_index(model.teams, g.team);
+  group.begin = model.n_agent;
+  group.end = model.n_agent + g.count;
+  group.spawn_lo = vec(g.spawn_lo);
+  group.spawn_hi = vec(g.spawn_hi);
+  group.heading = g.heading;
+  group.speed = g.speed;
+  group.min_spacing = g.min_spacing;
+  group.motion_name = g.motion.name;
+  group.motion = instantiate<MotionModel>(PluginKind::Motion, g.motion);
+  const PluginInfo& controller_info = find_plugin(PluginKind::Controller, g.controller.name);
+  const auto& pairs = controller_info.pairs_with;
+  if (std::find(pairs.begin(), pairs.end(), g.motion.name) == pairs.end())
+    throw std::invalid_argument("controller '" + g.controller.name + "' cannot drive motion model '" + g.motion.name + "'");
+  group.controller = instantiate<Controller>(PluginKind::Controller, g.controller);
+  group.autonomy = instantiate<Autonomy>(PluginKind::Autonomy, g.autonomy);
+
+  model.n_agent = group.end;
+  model.motion_state_size = std::max(model.motion_state_size, group.motion->state_size());
+  model.control_size = std::max(model.control_size, group.motion->control_size());
+  model.controller_state_size = std::max(model.controller_state_size, group.controller->state_size());
+  model.autonomy_state_size = std::max(model.autonomy_state_size, group.autonomy->state_size());
+  const int group_index = static_cast<int>(model.groups.size());
+  for (int i = group.begin; i < group.end; ++i) {
+    model.agent_team.push_back(group.team);
+    model.agent_group.push_back(group_index);
+    model.agent_radius.push_back(group.motion->radius());
+  }
+  model.groups.push_back(std::move(group));
+}
+
+}  // namespace
+
+const Team* Model::nearest_enemy_base(int team, const Eigen::Vector3d& p) const {
+  const Team* best = nullptr;
+  double best_distance = 0.0;
+  for (size_t t = 0; t < teams.size(); ++t) {
+    if (static_cast<int>(t) == team) continue;
+    const double distance = (teams[t].base - p).squaredNorm();
+    if (!best || distance < best_distance) {
+      best = &teams[t];
+      best_distance = distance;
+    }
+  }
+  return best;
+}
+
+std::shared_ptr<const Model> compile(const MissionConfig& config) {
+  auto model = std::make_shared<Model>();
+  model->name = config.name;
+  if (!(config.dt > 0)) throw std::invalid_argument("run.dt must be positive");
+  if (!(config.duration > 0)) throw std::invalid_argument("run.duration must be positive");
+  model->dt = config.dt;
+  model->max_steps = static_cast<int>(std::ceil(config.duration / config.dt - 1e-9));
+  model->seed = config.seed;
+  if (config.teams.empty() || config.teams.size() > kMaxTeams)
+    throw std::invalid_argument("a mission needs between 1 and 64 teams");
+  for (const auto& t : config.teams) {
+    Team team;
+    team.name = t.name;
+    for (int k = 0; k < 3; ++k) team.colour[k] = static_cast<uint8_t>(std::clamp(t.colour[k], 0, 255));
+    team.base = vec(t.base);
+    team.base_radius = t.base_radius;
+    model->teams.push_back(team);
+  }
+  for (const auto& g : config.groups) add_group(*model, g);
+  if (model->n_agent == 0) throw std::invalid_argument("a mission needs at least one agent");
+  for (const auto& c : config.interactions) model->interactions.push_back(instantiate<Interaction>(PluginKind::Interaction, c));
+  for (const auto& c : config.end_conditions)
+    model->end_conditions.push_back(instantiate<EndCondition>(PluginKind::EndCondition, c));
+  model->metric = instantiate<Metric>(PluginKind::Metric, config.metric);
+  model->policies = config.policies;
+  return model;
+}
+
+}  // namespace swarm

@@ -1,0 +1,33 @@
+#include "swarm/data.h"
+
+namespace swarm {
+
+Data make_data(const Model& m) {
+  const int n = m.n_agent;
+  Data d;
+  d.pos.setZero(3, n);
+  d.vel.setZero(3, n);
+  d.att.setZero(3, n);
+  d.prev_pos.setZero(3, n);
+  d.alive.assign(n, 0);
+  d.failed.assign(n, 0);
+  d.motion_state.setZero(m.motion_state_size, n);
+  d.controller_state.setZero(m.controller_state_size, n);
+  d.autonomy_state.setZero(m.autonomy_state_size, n);
+  d.controls.setZero(m.control_size, n);
+  d.cmd.heading.setZero(n);
+  d.cmd.altitude.setZero(n);
+  d.cmd.speed.setZero(n);
+  d.cmd.target.setZero(3, n);
+  d.cmd.has_target.assign(n, 0);
+  d.cmd.fire.assign(n, 0);
+  d.agent_rng.resize(n);
+  // Every agent can take part in a few events per step (a shot, a kill, a collision); reserving for
+  // that keeps push_back inside step() free of allocation.
+  d.events.reserve(4 * static_cast<size_t>(n) + 16);
+  d.stats.assign(m.teams.size(), TeamStats{});
+  d.scratch_index.assign(n, 0);
+  return d;
+}
+
+}  // namespace swarm

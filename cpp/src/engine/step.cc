@@ -1,0 +1,66 @@
+// step(): the fixed stage order of DESIGN.md. Each stage is a loop over groups (one virtual call per
+// group) or over interaction plugins; nothing here allocates.
+#include <cmath>
+
+#include "swarm/engine.h"
+
+namespace swarm {
+namespace {
+
+void autonomy_stage(const Model& m, Data& d) {
+  for (const Group& g : m.groups) g.autonomy->decide(m, d, g.begin, g.end);
+}
+
+void controller_stage(const Model& m, Data& d) {
+  for (const Group& g : m.groups) g.controller->control(m, d, g.begin, g.end, m.dt);
+}
+
+void motion_stage(const Model& m, Data& d) {
+  d.prev_pos = d.pos;
+  for (const Group& g : m.groups) g.motion->step(m, d, g.begin, g.end, m.dt);
+}
+
+// A diverged agent is removed and counted; the episode goes on. Its last finite position is kept so
+// replays and scores stay finite.
+void nonfinite_stage(const Model& m, Data& d) {
+  for (int i = 0; i < m.n_agent; ++i) {
+    if (!d.alive[i]) continue;
+    const bool finite = d.pos.col(i).allFinite() && d.vel.col(i).allFinite() && d.att.col(i).allFinite() &&
+                        d.motion_state.col(i).allFinite();
+    if (finite) continue;
+    d.pos.col(i) = d.prev_pos.col(i);
+    d.vel.col(i).setZero();
+    d.att.col(i).setZero();
+    d.failed[i] = 1;
+    ++d.stats[m.agent_team[i]].nonfinite;
+    remove_agent(m, d, i);
+  }
+}
+
+void interaction_stage(const Model& m, Data& d) {
+  for (const auto& interaction : m.interactions) interaction->apply(m, d);
+}
+
+bool end_stage(const Model& m, const Data& d) {
+  if (d.steps >= m.max_steps) return true;
+  for (const auto& condition : m.end_conditions)
+    if (condition->done(m, d)) return true;
+  return false;
+}
+
+}  // namespace
+
+void step(const Model& m, Data& d) {
+  d.events.clear();
+  // The sensing stage (spatial index, k-nearest queries) runs here once autonomies need observations.
+  autonomy_stage(m, d);
+  controller_stage(m, d);
+  motion_stage(m, d);
+  nonfinite_stage(m, d);
+  d.time += m.dt;
+  ++d.steps;
+  interaction_stage(m, d);
+  d.done = end_stage(m, d);
+}
+
+}  // namespace swarm

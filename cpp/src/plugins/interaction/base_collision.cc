@@ -1,0 +1,42 @@
+// `base_collision`: an agent whose path enters an enemy base sphere scores a base hit for its team and
+// dies (SPEC §9). Entering the own base does nothing.
+#include "engine/geometry.h"
+#include "swarm/data.h"
+#include "swarm/engine.h"
+#include "swarm/registry.h"
+
+namespace swarm {
+namespace {
+
+class BaseCollision final : public Interaction {
+ public:
+  explicit BaseCollision(const Params&) {}
+
+  void apply(const Model& m, Data& d) const override {
+    const int n_team = static_cast<int>(m.teams.size());
+    for (int i = 0; i < m.n_agent; ++i) {
+      if (!d.alive[i]) continue;
+      for (int t = 0; t < n_team; ++t) {
+        if (t == m.agent_team[i]) continue;
+        const Team& team = m.teams[t];
+        if (segment_distance(d.prev_pos.col(i), d.pos.col(i), team.base) <= team.base_radius) {
+          record_base_hit(m, d, i, t);
+          break;
+        }
+      }
+    }
+  }
+};
+
+}  // namespace
+
+PluginInfo base_collision_info() {
+  return {PluginKind::Interaction,
+          "base_collision",
+          "Agents entering an enemy base sphere score a base hit and die.",
+          {},
+          [](const Params& p) { return std::make_unique<BaseCollision>(p); },
+          {}};
+}
+
+}  // namespace swarm

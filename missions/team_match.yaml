@@ -1,0 +1,58 @@
+# The paper's team match (Sec. IV-B): 50 fixed-wing aircraft per side, mirrored about x = 0, each side
+# with its own base. Until the neural policy lands both sides fly straight at the enemy base.
+name: team_match
+run:
+  dt: 0.1
+  duration: 200
+  seed: 1
+  end_conditions: [time_limit, team_eliminated]
+teams:
+- name: blue
+  colour: [40, 110, 255]
+  base: [-1100, 0, 0]
+  base_radius: 25
+- name: red
+  colour: [230, 50, 50]
+  base: [1100, 0, 0]
+  base_radius: 25
+entities:
+- team: blue
+  count: 50
+  heading_deg: 0
+  speed: 25
+  spawn:
+    x: [-1050, -950]
+    y: [-1000, 1000]
+    z: [180, 220]
+  motion:
+    plugin: simple_aircraft
+  controller:
+    plugin: simple_aircraft_pid
+  autonomy:
+    plugin: waypoints
+    mode: enemy_base
+    speed: 25
+- team: red
+  count: 50
+  heading_deg: 180
+  speed: 25
+  spawn:
+    x: [950, 1050]
+    y: [-1000, 1000]
+    z: [180, 220]
+  motion:
+    plugin: simple_aircraft
+  controller:
+    plugin: simple_aircraft_pid
+  autonomy:
+    plugin: waypoints
+    mode: enemy_base
+    speed: 25
+interactions:
+- plugin: ground_collision
+- plugin: midair_sphere
+- plugin: base_collision
+score:
+  kill: 10
+  base_hit: 50
+  distance: 1.0e-05

@@ -1,0 +1,79 @@
+"""`swarm-run MISSION`: run one episode and report what happened."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from swarm.cli.common import UserError, guarded
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="swarm-run", description="Run one episode of a mission.")
+    parser.add_argument("mission", nargs="?", help="mission file (.xml or .yaml)")
+    parser.add_argument("--seed", type=int, default=None, help="episode seed (default: the mission's run.seed)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object instead of a summary")
+    parser.add_argument("--record", metavar="REPLAY.npz", help="save the episode's replay")
+    parser.add_argument("--render", metavar="OUT.gif|.mp4|.html", help="draw the episode (see swarm-replay)")
+    parser.add_argument("-O", dest="overrides", action="append", default=[], metavar="KEY.PATH=VALUE",
+                        help="override a mission value, e.g. -O run.duration=60 (repeatable)")
+    parser.add_argument("--list-plugins", action="store_true", help="list every plugin and its parameters")
+    return parser
+
+
+def summary(result) -> str:
+    lines = [f"mission {result.mission}  seed {result.seed}  steps {result.steps}  "
+             f"sim {result.sim_time:.1f} s  wall {result.wall_time:.3f} s"]
+    header = f"{'team':<10}{'score':>10}{'kills':>7}{'losses':>8}{'base':>6}{'ground':>8}{'midair':>8}" \
+             f"{'shots':>7}{'hits':>6}{'alive':>7}"
+    lines.append(header)
+    for name, s in result.teams.items():
+        lines.append(f"{name:<10}{s.score:>10.3f}{s.kills:>7}{s.losses:>8}{s.base_hits:>6}{s.ground_collisions:>8}"
+                     f"{s.midair_collisions:>8}{s.shots:>7}{s.hits:>6}{s.survivors:>7}")
+    failed = sum(s.nonfinite for s in result.teams.values())
+    if failed:
+        lines.append(f"warning: {failed} agent(s) removed because their state became non-finite")
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+
+    def body() -> int:
+        from swarm import registry
+        from swarm.sim import Simulator
+
+        if args.list_plugins:
+            print(registry.describe())
+            return 0
+        if not args.mission:
+            raise UserError("no mission file given; usage: swarm-run MISSION [--seed S] [--json] ...")
+        if args.seed is not None and not 0 <= args.seed < 2**64:
+            raise UserError(f"--seed must be in [0, 2**64), got {args.seed}")
+        sim = Simulator(args.mission, args.overrides)
+        result = sim.run(seed=args.seed, record=bool(args.record or args.render))
+        if args.record:
+            result.save_replay(args.record)
+        if args.render:
+            render(result, args.render)
+        if args.json:
+            print(json.dumps(result.to_dict()))
+        else:
+            print(summary(result))
+        return 0
+
+    return guarded(body)
+
+
+def render(result, out: str) -> None:
+    from swarm import viz
+
+    try:
+        viz.render(result.replay, out)
+    except viz.ReplayError as error:
+        raise UserError(str(error)) from None
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,76 @@
+"""The mission schema: which keys each section takes, their types, defaults and ranges.
+
+Plugin parameters are not listed here: they come from the engine's registry, so one table drives
+validation, `swarm-run --list-plugins` and the docs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+REQUIRED = object()
+
+
+@dataclass(frozen=True)
+class Field:
+    name: str
+    kind: str  # float | int | seed | bool | str | vec3 | interval | colour | names | layers | section | list | plugin
+    default: object = REQUIRED
+    lo: float | None = None
+    hi: float | None = None
+    choices: tuple[str, ...] = ()
+    sub: tuple["Field", ...] = ()  # fields of a section, or of each list item
+    plugin_kind: str = ""          # for plugin fields and plugin lists
+    doc: str = ""
+
+
+RUN = (
+    Field("dt", "float", REQUIRED, lo=1e-6, hi=10.0, doc="step length, s"),
+    Field("duration", "float", REQUIRED, lo=1e-6, hi=1e7, doc="episode length, s (always an end condition)"),
+    Field("seed", "seed", 0, doc="default episode seed"),
+    Field("end_conditions", "names", ("time_limit", "team_eliminated"), plugin_kind="end_condition"),
+)
+
+TEAM = (
+    Field("name", "str"),
+    Field("colour", "colour", (128, 128, 128), doc="r g b, 0-255"),
+    Field("base", "vec3", doc="base centre x y z, m"),
+    Field("base_radius", "float", 25.0, lo=0.0, hi=1e6, doc="m"),
+)
+
+SPAWN = (
+    Field("x", "interval", doc="spawn box x range, m"),
+    Field("y", "interval", doc="spawn box y range, m"),
+    Field("z", "interval", doc="spawn box z range, m"),
+)
+
+ENTITY = (
+    Field("team", "str"),
+    Field("count", "int", lo=0, hi=1_000_000),
+    Field("spawn", "section", sub=SPAWN),
+    Field("heading_deg", "float", 0.0, lo=-360.0, hi=360.0, doc="initial heading, deg, 0 = +x (east)"),
+    Field("speed", "float", 0.0, lo=0.0, hi=1e3, doc="initial speed, m/s"),
+    Field("min_spacing", "float", 5.0, lo=0.0, hi=1e6, doc="spawns closer than this are re-drawn, m"),
+    Field("motion", "plugin", plugin_kind="motion"),
+    Field("controller", "plugin", None, plugin_kind="controller", doc="default: the motion model's own"),
+    Field("autonomy", "plugin", plugin_kind="autonomy"),
+    Field("policy", "str", "", doc="name of a policy block"),
+)
+
+POLICY = (
+    Field("name", "str"),
+    Field("layers", "layers", doc="layer sizes, input first"),
+    Field("activation", "str", "tanh", choices=("tanh", "relu", "linear")),
+)
+
+MISSION = (
+    Field("name", "str"),
+    Field("run", "section", sub=RUN),
+    Field("teams", "list", sub=TEAM),
+    Field("entities", "list", sub=ENTITY),
+    Field("interactions", "list", (), plugin_kind="interaction"),
+    Field("score", "plugin", {}, plugin_kind="metric", doc="the metric plugin (default combat_score) and its weights"),
+    Field("policies", "list", (), sub=POLICY),
+)
+
+DEFAULT_METRIC = "combat_score"

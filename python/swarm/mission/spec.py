@@ -1,0 +1,123 @@
+"""The typed mission: what `load_mission` returns, whichever syntax the file used."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+
+@dataclass(frozen=True)
+class PluginSpec:
+    name: str
+    params: dict = field(default_factory=dict)  # every parameter, defaults filled in, choices as names
+
+    def engine_params(self, info) -> dict[str, list[float]]:
+        """Parameter values as the engine takes them: lists of floats, choices as indices."""
+        out = {}
+        for p in info.params:
+            value = self.params[p.name]
+            if p.type == "choice":
+                out[p.name] = [float(p.choices.index(value))]
+            elif p.type == "points":
+                out[p.name] = [float(c) for point in value for c in point]
+            else:
+                out[p.name] = [float(value)]
+        return out
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    dt: float
+    duration: float
+    seed: int
+    end_conditions: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class TeamSpec:
+    name: str
+    colour: tuple[int, int, int]
+    base: tuple[float, float, float]
+    base_radius: float
+
+
+@dataclass(frozen=True)
+class SpawnSpec:
+    x: tuple[float, float]
+    y: tuple[float, float]
+    z: tuple[float, float]
+
+
+@dataclass(frozen=True)
+class EntitySpec:
+    team: str
+    count: int
+    spawn: SpawnSpec
+    heading_deg: float
+    speed: float
+    min_spacing: float
+    motion: PluginSpec
+    controller: PluginSpec
+    autonomy: PluginSpec
+    policy: str
+
+
+@dataclass(frozen=True)
+class PolicySpec:
+    name: str
+    layers: tuple[int, ...]
+    activation: str
+
+
+@dataclass(frozen=True)
+class MissionSpec:
+    name: str
+    source: str
+    run: RunSpec
+    teams: tuple[TeamSpec, ...]
+    entities: tuple[EntitySpec, ...]
+    interactions: tuple[PluginSpec, ...]
+    score: PluginSpec
+    policies: tuple[PolicySpec, ...]
+
+    @property
+    def n_agents(self) -> int:
+        return sum(e.count for e in self.entities)
+
+    def engine_config(self) -> dict:
+        """The plain dict `swarm._core.Engine` compiles."""
+        from swarm import registry
+
+        def plugin(kind: str, spec: PluginSpec) -> dict:
+            return {"name": spec.name, "params": spec.engine_params(registry.find(kind, spec.name))}
+
+        return {
+            "name": self.name,
+            "dt": self.run.dt,
+            "duration": self.run.duration,
+            "seed": self.run.seed,
+            "end_conditions": [plugin("end_condition", PluginSpec(n)) for n in self.run.end_conditions],
+            "teams": [
+                {"name": t.name, "colour": list(t.colour), "base": list(t.base), "base_radius": t.base_radius}
+                for t in self.teams
+            ],
+            "groups": [
+                {
+                    "team": e.team,
+                    "count": e.count,
+                    "spawn_lo": [e.spawn.x[0], e.spawn.y[0], e.spawn.z[0]],
+                    "spawn_hi": [e.spawn.x[1], e.spawn.y[1], e.spawn.z[1]],
+                    "heading": math.radians(e.heading_deg),
+                    "speed": e.speed,
+                    "min_spacing": e.min_spacing,
+                    "motion": plugin("motion", e.motion),
+                    "controller": plugin("controller", e.controller),
+                    "autonomy": plugin("autonomy", e.autonomy),
+                    "policy": e.policy,
+                }
+                for e in self.entities
+            ],
+            "interactions": [plugin("interaction", i) for i in self.interactions],
+            "metric": plugin("metric", self.score),
+            "policies": [{"name": p.name, "layers": list(p.layers), "activation": p.activation} for p in self.policies],
+        }
