@@ -1,0 +1,175 @@
+"""Gradient-Based Adaptive Stochastic Search with independent Gaussians (Fan et al. 2018, Alg. 1; SPEC §11).
+
+Per parameter: T(θ) = (θ, θ²), natural parameters ω = (μ/σ², −1/(2σ²)), weights w_i = S(J_i) > 0,
+η = Σ w_i, and
+
+    ω ← ω + α_k V⁻¹ (1/η) Σ_i w_i (T(θ_i) − (μ, σ² + μ²)),     V = V̂ (paper eq. 8) + γI.
+
+How it is computed. The update is equivariant under any affine change of coordinates of θ: with
+θ = μ + σ ε, T(ε) is a linear transform A T(θ) + b, V̂ and the weighted mean transform with the same A,
+and ω = Aᵀ ω_ε, so the step taken in ε-coordinates maps exactly onto the step above (γ aside). We
+therefore compute in the standardized coordinates ε = (θ − μ)/σ, the members' own noise: there the
+current model is N(0, 1), ω_ε = (0, −1/2), and the exact Fisher matrix is diag(1, 2). This avoids the
+catastrophic conditioning of V in raw units (its determinant is 2σ⁶), and makes γ dimensionless: γ
+regularizes V relative to the model's own scale, so one default suits weights of any magnitude
+(γ = 0 is the paper's V̂ exactly; it needs N ≥ 3 and raises FloatingPointError if V̂ is singular).
+Then σ_ε² = −1/(2ω_ε,2), μ_ε = ω_ε,1 σ_ε², and μ ← μ + σ μ_ε, σ ← σ · σ_ε.
+
+Keeping ω₂ < 0. If a step would make ω_ε,2 ≥ −1/(2R), with R = ``max_var_ratio``, it is clipped to
+−1/(2R): each iteration may multiply a variance by at most R (σ by √R), and never make it infinite or
+negative. Clipped parameters are counted in the ``var_capped`` metric.
+
+Schedules (Theorem 1's conditions): α_k = lr_k / (k+1)^a with a = ``lr_decay`` and
+N_k = round(N₀ (k+1)^ξ) with ξ = ``population_growth``, rounded to an even number when mirrored; both
+exponents default to 0 (constant), as the paper ran it. ``ask`` returns N_k members at iteration k.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from .base import Optimizer, check_bool, check_number, check_population, check_sigma_array, check_x0, reject_unknown
+from .population import Population
+from .schedules import Schedule
+from .shaping import DEFAULT_GASS_BETA, exp_centered_ranks
+
+DEFAULT_GAMMA = 1e-8  # relative to the standardized Fisher diag(1, 2): a tie-breaker for tiny N, not a prior
+DEFAULT_MAX_VAR_RATIO = 4.0  # σ may at most double per iteration
+
+
+def t_covariance(x: np.ndarray) -> np.ndarray:
+    """Per-column 2×2 sample covariance of T(x) = (x, x²) for samples x (N, P): paper eq. 8, (P, 2, 2).
+
+    V̂ = 1/(N−1) Σ T Tᵀ − 1/(N²−N) (Σ T)(Σ T)ᵀ, written as the paper has it; on standardized samples
+    the two terms are O(1), so the subtraction loses nothing.
+    """
+    n = x.shape[0]
+    t1, t2 = x, x * x
+    s1, s2 = t1.sum(axis=0), t2.sum(axis=0)
+    c = 1.0 / (n - 1)
+    d = 1.0 / (n * n - n)
+    v = np.empty((x.shape[1], 2, 2))
+    v[:, 0, 0] = c * (t1 * t1).sum(axis=0) - d * s1 * s1
+    v[:, 0, 1] = v[:, 1, 0] = c * (t1 * t2).sum(axis=0) - d * s1 * s2
+    v[:, 1, 1] = c * (t2 * t2).sum(axis=0) - d * s2 * s2
+    return v
+
+
+def solve_2x2(v: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """Solve v[j] x[j] = r[j] for every j at once by Cramer's rule; v (P, 2, 2), r (P, 2)."""
+    a, b, c, d = v[:, 0, 0], v[:, 0, 1], v[:, 1, 0], v[:, 1, 1]
+    det = a * d - b * c
+    if np.any(det == 0) or not np.all(np.isfinite(det)):
+        raise FloatingPointError("singular 2x2 variance matrix in GASS; use gamma > 0 or a larger population")
+    return np.stack(((d * r[:, 0] - b * r[:, 1]) / det, (a * r[:, 1] - c * r[:, 0]) / det), axis=1)
+
+
+def gass_step(
+    noise: np.ndarray,
+    weights: np.ndarray,
+    lr: float,
+    gamma: float,
+    max_var_ratio: float,
+    v: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray, int]:
+    """One GASS step in standardized coordinates, from the members' noise ε (N, P) and weights (N,).
+
+    Returns (μ_ε, σ_ε², number of capped parameters): the new model in ε-coordinates, to be mapped back
+    as μ + σ μ_ε and σ² σ_ε². ``v`` replaces the sample V̂ (e.g. with the exact Fisher diag(1, 2)).
+    """
+    v = t_covariance(noise) if v is None else np.array(v, dtype=np.float64)
+    v[:, 0, 0] += gamma
+    v[:, 1, 1] += gamma
+    w = weights / weights.sum()
+    # (1/η) Σ w_i (T(ε_i) − E[T]) with E[T] = (0, 1) under the current model N(0, 1).
+    grad = np.stack((w @ noise, w @ (noise * noise) - 1.0), axis=1)
+    delta = lr * solve_2x2(v, grad)
+    omega1 = delta[:, 0]
+    omega2 = -0.5 + delta[:, 1]
+    limit = -0.5 / max_var_ratio
+    capped = omega2 > limit
+    omega2 = np.where(capped, limit, omega2)
+    var = -0.5 / omega2
+    return omega1 * var, var, int(capped.sum())
+
+
+@dataclass
+class GASSState:
+    mean: np.ndarray  # μ, (P,)
+    sigma: np.ndarray  # per-parameter σ, (P,)
+    iteration: np.ndarray  # 0-d int64
+
+
+class GASS(Optimizer):
+    """Diagonal-Gaussian GASS. ``shaping`` (fitness -> positive weights) defaults to exp_centered_ranks(f, beta)."""
+
+    name = "gass"
+
+    def __init__(
+        self,
+        x0: np.ndarray,
+        *,
+        population: int,
+        sigma: float | np.ndarray,
+        lr: float | Callable[[int], float],
+        lr_decay: float = 0.0,
+        population_growth: float = 0.0,
+        gamma: float = DEFAULT_GAMMA,
+        beta: float | None = None,
+        shaping: Callable[[np.ndarray], np.ndarray] | None = None,
+        max_var_ratio: float = DEFAULT_MAX_VAR_RATIO,
+        sigma_floor: float = 0.0,
+        mirrored: bool = False,
+        **unknown: object,
+    ) -> None:
+        reject_unknown(type(self), unknown)
+        mean = check_x0(x0)
+        self.mirrored = check_bool("mirrored", mirrored)
+        self.population = check_population(population, self.mirrored)
+        self.lr_schedule = Schedule("lr", lr)
+        self.lr_decay = check_number("lr_decay", lr_decay, low=0.0, low_inclusive=True)
+        self.population_growth = check_number("population_growth", population_growth, low=0.0, low_inclusive=True)
+        self.gamma = check_number("gamma", gamma, low=0.0, low_inclusive=True)
+        self.max_var_ratio = check_number("max_var_ratio", max_var_ratio, low=1.0, low_inclusive=False)
+        self.sigma_floor = check_number("sigma_floor", sigma_floor, low=0.0, low_inclusive=True)
+        if shaping is not None and beta is not None:
+            raise ValueError("give either shaping (a callable) or beta (for exp_centered_ranks), not both")
+        if shaping is not None and not callable(shaping):
+            raise ValueError(f"shaping must be a callable fitness -> positive weights, got {shaping!r}")
+        self.beta = DEFAULT_GASS_BETA if beta is None else check_number("beta", beta, low=0.0, low_inclusive=False)
+        self.shaping = shaping
+        self.state = GASSState(
+            mean=mean,
+            sigma=np.maximum(check_sigma_array(sigma, mean.size), self.sigma_floor),
+            iteration=np.asarray(0, dtype=np.int64),
+        )
+
+    def population_size(self) -> int:
+        n = self.population * (self.iteration + 1) ** self.population_growth
+        if self.mirrored:
+            return max(2, 2 * int(round(n / 2)))
+        return max(2, int(round(n)))
+
+    def _sampling_sigma(self) -> np.ndarray:
+        return self.state.sigma
+
+    def _weights(self, fitness: np.ndarray) -> np.ndarray:
+        if self.shaping is None:
+            return exp_centered_ranks(fitness, self.beta)
+        w = np.asarray(self.shaping(fitness), dtype=np.float64)
+        if w.shape != fitness.shape or not np.all(np.isfinite(w)) or np.any(w <= 0):
+            raise ValueError(f"shaping must return {fitness.size} finite weights > 0")
+        return w
+
+    def _update(self, population: Population, fitness: np.ndarray) -> dict[str, float]:
+        k = self.iteration
+        st = self.state
+        w = self._weights(fitness)
+        lr = self.lr_schedule(k) / (k + 1) ** self.lr_decay
+        mu_e, var_e, capped = gass_step(population.noise_matrix(), w, lr, self.gamma, self.max_var_ratio)
+        st.mean = st.mean + st.sigma * mu_e
+        st.sigma = np.maximum(st.sigma * np.sqrt(var_e), self.sigma_floor)
+        return {"lr": lr, "var_capped": float(capped), "eta": float(w.sum())}
