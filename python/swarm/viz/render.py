@@ -1,0 +1,92 @@
+"""render(): one call from a replay (file or dict) to a GIF, MP4 or HTML file, chosen by the extension."""
+
+from __future__ import annotations
+
+import math
+import numbers
+import os
+from pathlib import Path
+from typing import Any, Mapping
+
+from swarm.viz.errors import RenderError
+from swarm.viz.replay import load_replay, validate_replay
+from swarm.viz.scene import build_scene
+
+SUPPORTED = (".gif", ".mp4", ".html")
+DEFAULT_SIZE = (800, 600)
+MIN_SIZE = (240, 180)  # below this the header and legend text no longer fit
+MAX_SIZE = (4096, 4096)
+MAX_DEFAULT_FPS = 50.0  # browsers and GIF viewers slow anything faster down to about this
+
+
+def render(
+    replay: str | os.PathLike | Mapping[str, Any],
+    out_path: str | os.PathLike,
+    fps: float | None = None,
+    every: int = 1,
+    size: tuple[int, int] | str = DEFAULT_SIZE,
+) -> Path:
+    """Draw a replay into out_path (.gif, .mp4 or .html) and return the path written.
+
+    replay: a replay .npz path, or a replay dict in the file layout. fps: output frames per second; None
+    plays in real time (1 / (dt * every)) capped at 50. every: draw every k-th recorded step (frame stride),
+    giving ceil(T / every) frames. size: (width, height) in pixels or "WxH".
+
+    Raises ReplayError for a bad replay, RenderError for a bad request (extension, size, fps, stride) or a
+    missing or failing ffmpeg. The file is written under a temporary name and renamed at the end, so a failed
+    render leaves any earlier file at out_path as it was.
+    """
+    out = Path(out_path)
+    suffix = out.suffix.lower()
+    if suffix not in SUPPORTED:
+        raise RenderError(f"cannot write '{out}': unsupported extension '{out.suffix}', "
+                          f"expected one of {', '.join(SUPPORTED)}")
+    width, height = parse_size(size) if isinstance(size, str) else _check_size(size)
+    if isinstance(every, bool) or not isinstance(every, numbers.Integral) or every < 1:
+        raise RenderError(f"every (frame stride) must be a whole number >= 1, got {every!r}")
+    if fps is not None and not (math.isfinite(fps) and fps > 0):
+        raise RenderError(f"fps must be a positive number, got {fps!r}")
+    ffmpeg = None
+    if suffix == ".mp4":
+        from swarm.viz.video import find_ffmpeg  # before loading anything: fail fast without ffmpeg
+        ffmpeg = find_ffmpeg()
+
+    data = validate_replay(replay) if isinstance(replay, Mapping) else load_replay(replay)
+    scene = build_scene(data, int(every))
+    fps = fps if fps is not None else min(MAX_DEFAULT_FPS, 1.0 / scene.frame_dt)
+
+    out.parent.mkdir(parents=True, exist_ok=True)
+    partial = out.with_name(f".{out.name}.partial")
+    try:
+        if suffix == ".html":
+            from swarm.viz.web import write_html
+            write_html(scene, partial, fps, width, height)
+        else:
+            # Pillow is needed for raster output only, so HTML output and replay checks work without it.
+            from swarm.viz.raster import FrameRenderer
+            from swarm.viz.video import write_gif, write_mp4
+            renderer = FrameRenderer(scene, width, height)
+            if suffix == ".gif":
+                write_gif(renderer, partial, fps)
+            else:
+                write_mp4(renderer, partial, fps, ffmpeg)
+        os.replace(partial, out)
+    finally:
+        partial.unlink(missing_ok=True)
+    return out
+
+
+def parse_size(text: str) -> tuple[int, int]:
+    """'800x600' -> (800, 600), checked against MIN_SIZE and MAX_SIZE."""
+    parts = text.lower().split("x")
+    if len(parts) != 2 or not all(p.strip().isdigit() for p in parts):
+        raise RenderError(f"size must look like WIDTHxHEIGHT (e.g. 800x600), got '{text}'")
+    return _check_size((int(parts[0]), int(parts[1])))
+
+
+def _check_size(size) -> tuple[int, int]:
+    width, height = (int(v) for v in size)
+    if not (MIN_SIZE[0] <= width <= MAX_SIZE[0] and MIN_SIZE[1] <= height <= MAX_SIZE[1]):
+        raise RenderError(f"size {width}x{height} is out of range: width {MIN_SIZE[0]}..{MAX_SIZE[0]}, "
+                          f"height {MIN_SIZE[1]}..{MAX_SIZE[1]} pixels")
+    return width, height
