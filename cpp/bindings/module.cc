@@ -1,9 +1,14 @@
 // swarm._core: the only file that includes pybind11. It converts the Python mission layer's plain
 // dicts into MissionConfig, exposes the registry, and runs episodes with the GIL released.
+#include <limits>
+
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "engine/mlp.h"
+#include "engine/observation.h"
+#include "engine/sensing.h"
 #include "swarm/engine.h"
 #include "swarm/registry.h"
 
@@ -55,6 +60,8 @@ MissionConfig to_config(const py::dict& d) {
     group.motion = to_plugin(g["motion"]);
     group.controller = to_plugin(g["controller"]);
     group.autonomy = to_plugin(g["autonomy"]);
+    group.safety = to_plugin(g["safety"]);
+    group.weapon = to_plugin(g["weapon"]);
     group.policy = g["policy"].cast<std::string>();
     c.groups.push_back(group);
   }
@@ -140,12 +147,66 @@ py::dict replay_as_python(const Model& m, const Recorder& r) {
   return out;
 }
 
+using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
+
+py::array_t<float> to_numpy(const float* data, py::ssize_t size) {
+  py::array_t<float> a(size);
+  std::copy(data, data + size, a.mutable_data());
+  return a;
+}
+
+const char* activation_name(Activation a) {
+  switch (a) {
+    case Activation::Tanh: return "tanh";
+    case Activation::Relu: return "relu";
+    case Activation::Linear: return "linear";
+  }
+  return "?";
+}
+
+// Debug/test entry point for the spatial index: the k nearest allies and enemies of every point, as
+// agent indices (-1 where fewer exist within range).
+py::tuple k_nearest(const py::array_t<double, py::array::c_style | py::array::forcecast>& pos,
+                    const py::array_t<int, py::array::c_style | py::array::forcecast>& team, int k, double range) {
+  if (pos.ndim() != 2 || pos.shape(1) != 3) throw std::invalid_argument("pos must have shape (n, 3)");
+  const int n = static_cast<int>(pos.shape(0));
+  if (team.ndim() != 1 || team.shape(0) != n) throw std::invalid_argument("team must have shape (n,)");
+  if (k < 1 || k > kMaxNeighbours) throw std::invalid_argument("k must be in [1, 16]");
+  Eigen::Matrix3Xd p(3, n);
+  std::vector<std::vector<int>> team_rows;
+  for (int i = 0; i < n; ++i) {
+    for (int c = 0; c < 3; ++c) p(c, i) = pos.at(i, c);
+    const int t = team.at(i);
+    if (t < 0 || t > 1000) throw std::invalid_argument("team ids must be in [0, 1000]");
+    if (t >= static_cast<int>(team_rows.size())) team_rows.resize(t + 1);
+    team_rows[t].push_back(i);
+  }
+  std::vector<TeamGrid> grids;
+  init_grids(grids, team_rows);
+  build_grids(grids, team_rows, p, std::vector<uint8_t>(n, 1));
+  const double range2 = range > 0 ? range * range : std::numeric_limits<double>::infinity();
+  py::array_t<int> allies({n, k}), enemies({n, k});
+  for (int i = 0; i < n; ++i) {
+    Neighbours a, e;
+    const Eigen::Vector3d q = p.col(i);
+    query_grid(grids[team.at(i)], p, q, i, range2, k, a);
+    for (size_t t = 0; t < grids.size(); ++t)
+      if (static_cast<int>(t) != team.at(i)) query_grid(grids[t], p, q, i, range2, k, e);
+    for (int s = 0; s < k; ++s) {
+      allies.mutable_at(i, s) = s < a.count ? a.idx[s] : -1;
+      enemies.mutable_at(i, s) = s < e.count ? e.idx[s] : -1;
+    }
+  }
+  return py::make_tuple(allies, enemies);
+}
+
 // One engine instance: the shared immutable Model plus a Data reused across episodes.
 class Engine {
  public:
   explicit Engine(const py::dict& config) : model_(compile(to_config(config))), data_(make_data(*model_)) {}
 
-  py::dict run(uint64_t seed, bool record) {
+  py::dict run(uint64_t seed, bool record, const py::dict& policies) {
+    load_policies(policies);
     Recorder recorder;
     {
       py::gil_scoped_release release;
@@ -159,6 +220,63 @@ class Engine {
     return out;
   }
 
+  // The observations (obs_size x n_agent) right after reset(seed); zero columns for agents that run
+  // no policy.
+  py::array_t<float> observe(uint64_t seed) {
+    reset(*model_, data_, seed);
+    sense_stage(*model_, data_);
+    const py::ssize_t n = model_->n_agent;
+    py::array_t<float> out({static_cast<py::ssize_t>(kObsSize), n});
+    std::fill(out.mutable_data(), out.mutable_data() + kObsSize * n, 0.0f);
+    for (const PolicyBuffers& b : data_.policy)
+      for (int col = 0; col < b.n_live; ++col)
+        for (int k = 0; k < kObsSize; ++k) out.mutable_at(k, b.live[col]) = b.obs(k, col);
+    return out;
+  }
+
+  // The named network on observations (layers[0] x n) with the given parameters: (layers[-1] x n).
+  py::array_t<float> policy_forward(const std::string& name, const FloatArray& params, const FloatArray& obs) const {
+    const PolicyNet& net = model_->policy_nets.at(net_index(name));
+    if (params.ndim() != 1 || params.shape(0) != net.n_params)
+      throw std::invalid_argument("policy '" + name + "' takes " + std::to_string(net.n_params) + " parameters");
+    if (obs.ndim() != 2 || obs.shape(0) != net.layers.front())
+      throw std::invalid_argument("obs must have shape (" + std::to_string(net.layers.front()) + ", n)");
+    const int n = static_cast<int>(obs.shape(1));
+    Eigen::MatrixXf x(net.layers.front(), n);
+    for (int k = 0; k < x.rows(); ++k)
+      for (int j = 0; j < n; ++j) x(k, j) = obs.at(k, j);
+    std::vector<Eigen::MatrixXf> act;
+    for (size_t l = 1; l < net.layers.size(); ++l) act.emplace_back(net.layers[l], n);
+    mlp_forward(net, params.data(), x, n, act);
+    py::array_t<float> out({static_cast<py::ssize_t>(net.layers.back()), static_cast<py::ssize_t>(n)});
+    for (int k = 0; k < net.layers.back(); ++k)
+      for (int j = 0; j < n; ++j) out.mutable_at(k, j) = act.back()(k, j);
+    return out;
+  }
+
+  // Every network: name, layers, activation, n_params, the teams and number of agents that run it.
+  py::list policies() const {
+    py::list out;
+    for (const PolicyNet& net : model_->policy_nets) {
+      py::dict d;
+      d["name"] = net.name;
+      d["layers"] = net.layers;
+      d["activation"] = activation_name(net.activation);
+      d["n_params"] = net.n_params;
+      std::vector<std::string> teams;
+      for (int t : net.teams) teams.push_back(model_->teams[t].name);
+      d["teams"] = teams;
+      d["n_agents"] = net.rows.size();
+      out.append(d);
+    }
+    return out;
+  }
+
+  py::array_t<float> initial_policy(const std::string& name) const {
+    const PolicyNet& net = model_->policy_nets[net_index(name)];
+    return to_numpy(net.init_params.data(), net.n_params);
+  }
+
   int n_agent() const { return model_->n_agent; }
   std::vector<int> agent_team() const { return model_->agent_team; }
   std::vector<std::string> agent_kind() const {
@@ -168,6 +286,33 @@ class Engine {
   }
 
  private:
+  int net_index(const std::string& name) const {
+    const int p = find_policy(*model_, name);
+    if (p >= 0) return p;
+    std::string names;
+    for (const PolicyNet& net : model_->policy_nets) names += (names.empty() ? "" : ", ") + net.name;
+    throw std::invalid_argument("mission has no policy '" + name + "' (policies: " + (names.empty() ? "none" : names) +
+                                ")");
+  }
+
+  // The episode's parameters: the given ones, and the seeded initial ones for every other network (so
+  // a value given to one run does not leak into the next).
+  void load_policies(const py::dict& given) {
+    std::vector<uint8_t> set(model_->policy_nets.size(), 0);
+    for (auto item : given) {
+      const int p = net_index(item.first.cast<std::string>());
+      FloatArray values = item.second.cast<FloatArray>();
+      if (values.ndim() != 1) throw std::invalid_argument("policy parameters must be a flat vector");
+      set_policy_params(*model_, data_, p, values.data(), values.shape(0));
+      set[p] = 1;
+    }
+    for (size_t p = 0; p < set.size(); ++p) {
+      if (set[p]) continue;
+      const PolicyNet& net = model_->policy_nets[p];
+      set_policy_params(*model_, data_, static_cast<int>(p), net.init_params.data(), net.n_params);
+    }
+  }
+
   std::shared_ptr<const Model> model_;
   Data data_;
 };
@@ -179,9 +324,17 @@ PYBIND11_MODULE(_core, m) {
   m.def("plugin_registry", &registry_as_python, "Every plugin's kind, name, doc and parameter table.");
   py::class_<Engine>(m, "Engine")
       .def(py::init<const py::dict&>(), py::arg("config"))
-      .def("run", &Engine::run, py::arg("seed"), py::arg("record") = false)
+      .def("run", &Engine::run, py::arg("seed"), py::arg("record") = false, py::arg("policies") = py::dict())
+      .def("observe", &Engine::observe, py::arg("seed"))
+      .def("policy_forward", &Engine::policy_forward, py::arg("name"), py::arg("params"), py::arg("obs"))
+      .def("initial_policy", &Engine::initial_policy, py::arg("name"))
+      .def_property_readonly("policies", &Engine::policies)
       .def_property_readonly("n_agent", &Engine::n_agent)
       .def_property_readonly("agent_team", &Engine::agent_team)
       .def_property_readonly("agent_kind", &Engine::agent_kind);
+  m.def("k_nearest", &k_nearest, py::arg("pos"), py::arg("team"), py::arg("k") = kObsAllies, py::arg("sensor_range") = 0.0,
+        "Indices of the k nearest allies and enemies of every point (spatial-index test hook).");
+  m.attr("OBS_SIZE") = kObsSize;
+  m.attr("OBS_VERSION") = kObsVersion;
   m.attr("EVENT_TYPES") = py::make_tuple("shot", "kill", "ground_collision", "midair_collision", "base_hit");
 }

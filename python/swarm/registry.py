@@ -6,7 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 
-KINDS = ("motion", "controller", "autonomy", "interaction", "metric", "end_condition")
+KINDS = ("motion", "controller", "autonomy", "safety", "weapon", "interaction", "metric", "end_condition")
 
 
 @dataclass(frozen=True)

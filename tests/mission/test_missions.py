@@ -69,3 +69,13 @@ def test_overrides_change_values_by_name_and_index():
     assert spec.entities[1].motion.params["max_horizontal_speed"] == 12.0
     assert spec.score.params["kill"] == 5.0
     assert swarm.load_mission(MISSIONS / "base_attack_small.xml", {"run.seed": 9}).run.seed == 9
+
+
+@pytest.mark.parametrize("xml_path", XML_FILES, ids=lambda p: p.stem)
+def test_dumped_mission_loads_to_the_same_spec(xml_path, tmp_path):
+    from swarm.mission.dump import dump_yaml
+
+    spec = swarm.load_mission(xml_path, ["run.duration=12"])
+    path = tmp_path / "resolved.yaml"
+    path.write_text(dump_yaml(spec))
+    assert dataclasses.replace(swarm.load_mission(path), source="") == dataclasses.replace(spec, source="")

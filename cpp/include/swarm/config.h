@@ -34,6 +34,8 @@ struct GroupConfig {
   PluginConfig motion;
   PluginConfig controller;
   PluginConfig autonomy;
+  PluginConfig safety;  // empty name: none
+  PluginConfig weapon;  // empty name: unarmed
   std::string policy;  // name of a policy block, for autonomies that run one
 };
 

@@ -48,6 +48,27 @@ struct TeamStats {
   double score = 0.0;
 };
 
+// A uniform xy grid (cell list) over one team's live agents, rebuilt by the sense stage every step
+// into buffers sized by make_data (engine/sensing.h).
+struct TeamGrid {
+  double x0 = 0.0, y0 = 0.0, cell = 1.0;  // lower corner and cell edge, m
+  int nx = 0, ny = 0;                      // cells per axis; nx*ny <= max_cells
+  int max_cells = 0;
+  int n_items = 0;                 // live agents in the grid
+  std::vector<int> start;          // (max_cells + 1) first index into items of each cell
+  std::vector<int> items;          // (team size) agent rows, grouped by cell, ascending within a cell
+  std::vector<int> cell_of;        // (team size) scratch: cell of each live member
+};
+
+// One policy network's per-step buffers: observations of its live agents and every layer's output.
+struct PolicyBuffers {
+  Eigen::VectorXf params;            // (n_params) the episode's parameters, SPEC §5 layout
+  Eigen::MatrixXf obs;               // (102 x rows) observation columns; the first n_live are valid
+  std::vector<Eigen::MatrixXf> act;  // per layer (out x rows); act.back() holds the outputs
+  std::vector<int> live;             // (rows) agent row of each valid column
+  int n_live = 0;
+};
+
 struct Data {
   double time = 0.0;
   int steps = 0;
@@ -61,12 +82,17 @@ struct Data {
   Eigen::MatrixXd motion_state;      // (motion_state_size x n)
   Eigen::MatrixXd controller_state;  // (controller_state_size x n)
   Eigen::MatrixXd autonomy_state;    // (autonomy_state_size x n)
+  Eigen::MatrixXd weapon_state;      // (weapon_state_size x n) e.g. ammunition, cooldown
+  Eigen::ArrayXd health;             // (n) hit points; an agent dies at 0
   Eigen::MatrixXd controls;          // (control_size x n) actuator controls
   Commands cmd;
   std::vector<Rng> agent_rng;  // (n) one stream per agent, keyed by (group, index in group)
   std::vector<Event> events;   // this step's events; capacity reserved by make_data
   std::vector<TeamStats> stats;  // (n_team) running totals
   std::vector<int> scratch_index;  // (n) work space for broadphase sorts
+  std::vector<TeamGrid> grids;          // (n_team) spatial index, used when model.needs_sensing
+  std::vector<PolicyBuffers> policy;    // (n_policy_net)
+  std::vector<int> policy_col;          // (n) column of each agent in its policy's buffers, or -1
 };
 
 Data make_data(const Model& model);

@@ -11,7 +11,8 @@ namespace swarm {
 
 void reset(const Model& model, Data& data, uint64_t seed);
 
-// sense -> autonomy -> controller -> motion -> non-finite check -> interactions -> end conditions.
+// sense -> autonomy -> safety -> controller -> motion -> non-finite check -> weapons -> interactions
+// -> end conditions.
 void step(const Model& model, Data& data);
 
 // Collects the trajectory and events of one episode for replays. Buffers grow only while recording.
@@ -32,5 +33,8 @@ void remove_agent(const Model& model, Data& data, int row);
 void record_ground_collision(const Model& model, Data& data, int row);
 void record_midair_collision(const Model& model, Data& data, int a, int b);
 void record_base_hit(const Model& model, Data& data, int row, int base_team);
+// A shot from `shooter` at `target`; on a hit the target loses `damage` hit points and, at zero, dies
+// with the kill credited to the shooter's team.
+void record_shot(const Model& model, Data& data, int shooter, int target, bool hit, double damage);
 
 }  // namespace swarm

@@ -36,6 +36,26 @@ struct Group {
   std::unique_ptr<const MotionModel> motion;
   std::unique_ptr<const Controller> controller;
   std::unique_ptr<const Autonomy> autonomy;
+  std::unique_ptr<const Safety> safety;  // may be null
+  std::unique_ptr<const Weapon> weapon;  // may be null
+  // Set for autonomies that run a policy network (see engine/observation.h): which one, and how far
+  // its agents see (m; 0 = unlimited).
+  int policy = -1;
+  double sensor_range = 0.0;
+};
+
+enum class Activation { Tanh = 0, Relu = 1, Linear = 2 };
+
+// A policy network as compiled: its shape, the agents that run it (across groups and teams, so one
+// matrix product per layer serves them all) and its seeded initial parameters.
+struct PolicyNet {
+  std::string name;
+  std::vector<int> layers;  // sizes, input first
+  Activation activation = Activation::Tanh;
+  int n_params = 0;         // sum over layers of out*in + out
+  std::vector<int> rows;    // agent rows that run it, ascending
+  std::vector<int> teams;   // teams with agents that run it, ascending
+  std::vector<float> init_params;  // (n_params) LeCun-uniform, drawn from the mission seed
 };
 
 struct Model {
@@ -53,11 +73,15 @@ struct Model {
   int motion_state_size = 0;
   int controller_state_size = 0;
   int autonomy_state_size = 0;
+  int weapon_state_size = 0;
   int control_size = 0;
   std::vector<std::unique_ptr<const Interaction>> interactions;
   std::vector<std::unique_ptr<const EndCondition>> end_conditions;
   std::unique_ptr<const Metric> metric;
   std::vector<PolicyConfig> policies;
+  std::vector<PolicyNet> policy_nets;  // every declared policy, plus the implicit "default" if used
+  std::vector<std::vector<int>> team_rows;  // (n_team) agent rows of each team, ascending
+  bool needs_sensing = false;  // some group runs a policy, so the sense stage has work to do
 
   // The enemy base nearest to `p` for an agent of `team`, or nullptr with a single team.
   const Team* nearest_enemy_base(int team, const Eigen::Vector3d& p) const;

@@ -43,7 +43,21 @@ class Autonomy : public Plugin {
   virtual void decide(const Model& model, Data& data, int begin, int end) const = 0;
 };
 
-// Acts on all live agents after motion: collisions, bases, weapons.
+// Edits the command columns in place between autonomy and controller (e.g. collision avoidance).
+class Safety : public Plugin {
+ public:
+  virtual void filter(const Model& model, Data& data, int begin, int end) const = 0;
+};
+
+// Fires the group's guns after motion: reads data.cmd.fire, writes shot/kill events and damage.
+class Weapon : public Plugin {
+ public:
+  virtual int state_size() const { return 0; }
+  virtual void reset(const Model& model, Data& data, int row) const {}
+  virtual void fire(const Model& model, Data& data, int begin, int end) const = 0;
+};
+
+// Acts on all live agents after motion and weapons: collisions, bases.
 class Interaction : public Plugin {
  public:
   virtual void apply(const Model& model, Data& data) const = 0;

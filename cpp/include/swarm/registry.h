@@ -12,7 +12,7 @@
 
 namespace swarm {
 
-enum class PluginKind { Motion, Controller, Autonomy, Interaction, Metric, EndCondition };
+enum class PluginKind { Motion, Controller, Autonomy, Safety, Weapon, Interaction, Metric, EndCondition };
 
 const char* plugin_kind_name(PluginKind kind);
 

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "engine/mlp.h"
+#include "engine/observation.h"
 #include "swarm/model.h"
 #include "swarm/registry.h"
 
@@ -47,12 +49,19 @@ void add_group(Model& model, const GroupConfig& g) {
     throw std::invalid_argument("controller '" + g.controller.name + "' cannot drive motion model '" + g.motion.name + "'");
   group.controller = instantiate<Controller>(PluginKind::Controller, g.controller);
   group.autonomy = instantiate<Autonomy>(PluginKind::Autonomy, g.autonomy);
+  if (const auto* policy_autonomy = dynamic_cast<const PolicyAutonomy*>(group.autonomy.get())) {
+    group.policy = resolve_policy(model, g.policy);
+    group.sensor_range = policy_autonomy->sensor_range();
+  }
+  if (!g.safety.name.empty()) group.safety = instantiate<Safety>(PluginKind::Safety, g.safety);
+  if (!g.weapon.name.empty()) group.weapon = instantiate<Weapon>(PluginKind::Weapon, g.weapon);
 
   model.n_agent = group.end;
   model.motion_state_size = std::max(model.motion_state_size, group.motion->state_size());
   model.control_size = std::max(model.control_size, group.motion->control_size());
   model.controller_state_size = std::max(model.controller_state_size, group.controller->state_size());
   model.autonomy_state_size = std::max(model.autonomy_state_size, group.autonomy->state_size());
+  if (group.weapon) model.weapon_state_size = std::max(model.weapon_state_size, group.weapon->state_size());
   const int group_index = static_cast<int>(model.groups.size());
   for (int i = group.begin; i < group.end; ++i) {
     model.agent_team.push_back(group.team);
@@ -96,7 +105,13 @@ std::shared_ptr<const Model> compile(const MissionConfig& config) {
     team.base_radius = t.base_radius;
     model->teams.push_back(team);
   }
+  // Networks first, so groups can resolve their policy by name.
+  for (const auto& p : config.policies) {
+    if (find_policy(*model, p.name) >= 0) throw std::invalid_argument("policy '" + p.name + "' is defined twice");
+    model->policy_nets.push_back(make_policy_net(p, model->seed));
+  }
   for (const auto& g : config.groups) add_group(*model, g);
+  link_policies(*model);
   if (model->n_agent == 0) throw std::invalid_argument("a mission needs at least one agent");
   for (const auto& c : config.interactions) model->interactions.push_back(instantiate<Interaction>(PluginKind::Interaction, c));
   for (const auto& c : config.end_conditions)

@@ -1,5 +1,7 @@
 #include "swarm/data.h"
 
+#include "engine/observation.h"
+
 namespace swarm {
 
 Data make_data(const Model& m) {
@@ -14,6 +16,8 @@ Data make_data(const Model& m) {
   d.motion_state.setZero(m.motion_state_size, n);
   d.controller_state.setZero(m.controller_state_size, n);
   d.autonomy_state.setZero(m.autonomy_state_size, n);
+  d.weapon_state.setZero(m.weapon_state_size, n);
+  d.health.setZero(n);
   d.controls.setZero(m.control_size, n);
   d.cmd.heading.setZero(n);
   d.cmd.altitude.setZero(n);
@@ -27,6 +31,7 @@ Data make_data(const Model& m) {
   d.events.reserve(4 * static_cast<size_t>(n) + 16);
   d.stats.assign(m.teams.size(), TeamStats{});
   d.scratch_index.assign(n, 0);
+  make_sense_buffers(m, d);
   return d;
 }
 

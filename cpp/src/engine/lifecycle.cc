@@ -29,4 +29,17 @@ void record_base_hit(const Model& m, Data& d, int row, int base_team) {
   remove_agent(m, d, row);
 }
 
+void record_shot(const Model& m, Data& d, int shooter, int target, bool hit, double damage) {
+  const int team = m.agent_team[shooter];
+  d.events.push_back({EventType::Shot, d.time, shooter, target, team, hit});
+  ++d.stats[team].shots;
+  if (!hit || !d.alive[target]) return;
+  ++d.stats[team].hits;
+  d.health[target] -= damage;
+  if (d.health[target] > 0) return;
+  d.events.push_back({EventType::Kill, d.time, shooter, target, team, true});
+  ++d.stats[team].kills;
+  remove_agent(m, d, target);
+}
+
 }  // namespace swarm

@@ -37,6 +37,8 @@ void reset(const Model& m, Data& d, uint64_t seed) {
   d.motion_state.setZero();
   d.controller_state.setZero();
   d.autonomy_state.setZero();
+  d.weapon_state.setZero();
+  d.health.setConstant(1.0);  // SPEC §8: one hit point unless a weapon plugin sets otherwise
   d.controls.setZero();
   for (size_t gi = 0; gi < m.groups.size(); ++gi) {
     const Group& g = m.groups[gi];
@@ -48,6 +50,7 @@ void reset(const Model& m, Data& d, uint64_t seed) {
       g.motion->reset(m, d, i);
       g.controller->reset(m, d, i);
       g.autonomy->reset(m, d, i);
+      if (g.weapon) g.weapon->reset(m, d, i);
     }
   }
   d.prev_pos = d.pos;

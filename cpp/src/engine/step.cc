@@ -2,6 +2,8 @@
 // group) or over interaction plugins; nothing here allocates.
 #include <cmath>
 
+#include "engine/mlp.h"
+#include "engine/observation.h"
 #include "swarm/engine.h"
 
 namespace swarm {
@@ -9,6 +11,16 @@ namespace {
 
 void autonomy_stage(const Model& m, Data& d) {
   for (const Group& g : m.groups) g.autonomy->decide(m, d, g.begin, g.end);
+}
+
+void safety_stage(const Model& m, Data& d) {
+  for (const Group& g : m.groups)
+    if (g.safety) g.safety->filter(m, d, g.begin, g.end);
+}
+
+void weapon_stage(const Model& m, Data& d) {
+  for (const Group& g : m.groups)
+    if (g.weapon) g.weapon->fire(m, d, g.begin, g.end);
 }
 
 void controller_stage(const Model& m, Data& d) {
@@ -52,13 +64,16 @@ bool end_stage(const Model& m, const Data& d) {
 
 void step(const Model& m, Data& d) {
   d.events.clear();
-  // The sensing stage (spatial index, k-nearest queries) runs here once autonomies need observations.
+  sense_stage(m, d);   // spatial index and observations, only for agents that run a policy
+  policy_stage(m, d);  // one matrix product per layer per shared network
   autonomy_stage(m, d);
+  safety_stage(m, d);
   controller_stage(m, d);
   motion_stage(m, d);
   nonfinite_stage(m, d);
   d.time += m.dt;
   ++d.steps;
+  weapon_stage(m, d);
   interaction_stage(m, d);
   d.done = end_stage(m, d);
 }

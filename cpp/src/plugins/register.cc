@@ -12,18 +12,29 @@ PluginInfo simple_aircraft_pid_info();
 PluginInfo simple_quadrotor_lqr_info();
 PluginInfo straight_info();
 PluginInfo waypoints_info();
+PluginInfo neural_info();
 PluginInfo ground_collision_info();
 PluginInfo midair_sphere_info();
 PluginInfo base_collision_info();
 PluginInfo combat_score_info();
 PluginInfo time_limit_info();
 PluginInfo team_eliminated_info();
+PluginInfo fixed_wing_6dof_info();
+PluginInfo quadrotor_info();
+PluginInfo fixed_wing_pid_info();
+PluginInfo quadrotor_pid_info();
+PluginInfo gun_info();
+PluginInfo avoidance_info();
+PluginInfo defender_info();
+PluginInfo midair_fcl_info();
 
 const char* plugin_kind_name(PluginKind kind) {
   switch (kind) {
     case PluginKind::Motion: return "motion";
     case PluginKind::Controller: return "controller";
     case PluginKind::Autonomy: return "autonomy";
+    case PluginKind::Safety: return "safety";
+    case PluginKind::Weapon: return "weapon";
     case PluginKind::Interaction: return "interaction";
     case PluginKind::Metric: return "metric";
     case PluginKind::EndCondition: return "end_condition";
@@ -34,8 +45,11 @@ const char* plugin_kind_name(PluginKind kind) {
 const std::vector<PluginInfo>& plugin_registry() {
   static const std::vector<PluginInfo> registry = {
       simple_aircraft_info(),  simple_quadrotor_info(), simple_aircraft_pid_info(), simple_quadrotor_lqr_info(),
-      straight_info(),         waypoints_info(),        ground_collision_info(),    midair_sphere_info(),
+      straight_info(),         waypoints_info(),        neural_info(),
+      ground_collision_info(), midair_sphere_info(),
       base_collision_info(),   combat_score_info(),     time_limit_info(),          team_eliminated_info(),
+      fixed_wing_6dof_info(),  quadrotor_info(),        fixed_wing_pid_info(),      quadrotor_pid_info(),
+      gun_info(),              avoidance_info(),        defender_info(),            midair_fcl_info(),
   };
   return registry;
 }

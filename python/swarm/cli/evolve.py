@@ -1,20 +1,115 @@
-"""`swarm-evolve`: train a mission's policy with ES, CEM or GASS (arrives with the training issue)."""
+"""`swarm-evolve`: train a mission's policy with ES, CEM or GASS; `swarm-evolve plot` draws the curves."""
 
 from __future__ import annotations
 
+import argparse
 import sys
 
-USAGE = """usage: swarm-evolve MISSION --algo es|cem|gass --iterations K --population N --sigma S --lr A
-                    --workers W --out runs/NAME [--resume] [-O key.path=value ...]
+from swarm.cli.common import UserError, guarded
 
-Training is not available yet: it needs the neural policy of the combat issue.
-The optimizers themselves are usable from Python: swarm.optim.ES, CEM, GASS."""
+_KEYS = ("algo", "iterations", "population", "sigma", "lr", "workers", "out", "seed", "episodes_per_sample",
+         "test_every", "test_episodes", "policy", "team")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="swarm-evolve", description="Train a mission's policy (plot curves with: swarm-evolve plot RUN... --out F)")
+    parser.add_argument("mission", nargs="?", help="mission file (.xml or .yaml)")
+    parser.add_argument("--config", help="YAML file with the same keys as these options (options override it)")
+    parser.add_argument("--algo", choices=["es", "cem", "gass", "sep_cma"], help="optimizer (default es)")
+    parser.add_argument("--iterations", type=int, help="total iterations, also when resuming (default 100)")
+    parser.add_argument("--population", type=int, help="samples per iteration N (default 300)")
+    parser.add_argument("--sigma", type=float, help="sampling standard deviation (default 0.02)")
+    parser.add_argument("--lr", type=float, help="learning rate / smoothing (default 0.01)")
+    parser.add_argument("--workers", type=int, help="worker processes (default 1)")
+    parser.add_argument("--out", help="run folder, e.g. runs/NAME")
+    parser.add_argument("--seed", type=int, help="run seed (default 0)")
+    parser.add_argument("--episodes-per-sample", dest="episodes_per_sample", type=int, help="episodes per sample m")
+    parser.add_argument("--test-every", dest="test_every", type=int, help="test the mean every K iterations (0: never)")
+    parser.add_argument("--test-episodes", dest="test_episodes", type=int, help="episodes per test (default 10)")
+    parser.add_argument("--policy", help="policy block to train (default: the mission's only one)")
+    parser.add_argument("--team", help="team whose score is the fitness (default: the one running the policy)")
+    parser.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
+                        help="algorithm option, e.g. --option elite_frac=0.1 (repeatable)")
+    parser.add_argument("--resume", action="store_true", help="continue the run in --out")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("-O", dest="overrides", action="append", default=[], metavar="KEY.PATH=VALUE",
+                        help="override a mission value (repeatable)")
+    return parser
+
+
+def _options(items: list[str]) -> dict:
+    import yaml
+
+    out = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            raise UserError(f"--option {item}: expected KEY=VALUE")
+        out[key.strip()] = yaml.safe_load(value)
+    return out
+
+
+def train_main(argv: list[str]) -> int:
+    args = build_parser().parse_args(argv)
+
+    def body() -> int:
+        from swarm.policy import PolicyError
+        from swarm.train import ConfigError, TrainError, Trainer
+        from swarm.train.config import from_mapping, read_yaml
+
+        values = read_yaml(args.config) if args.config else {}
+        if args.mission:
+            values["mission"] = args.mission
+        for key in _KEYS:
+            if getattr(args, key) is not None:
+                values[key] = getattr(args, key)
+        if args.overrides:
+            values["overrides"] = list(values.get("overrides") or []) + args.overrides
+        if args.option:
+            values["options"] = {**(values.get("options") or {}), **_options(args.option)}
+        try:
+            config = from_mapping(values, args.config or "swarm-evolve")
+            trainer = Trainer(config, resume=args.resume, progress=not args.quiet)
+            rows = trainer.run()
+        except (ConfigError, TrainError, PolicyError) as error:
+            raise UserError(str(error)) from None
+        last = rows[-1] if rows else None
+        if last:
+            print(f"iteration {last['iteration']}: train median {last['train_median']:.4g}; run folder {config.out}")
+        else:
+            print(f"{config.out} already has {config.iterations} iterations; nothing to do")
+        return 0
+
+    return guarded(body)
+
+
+def plot_main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(prog="swarm-evolve plot", description="Draw learning curves (paper Fig. 4).")
+    parser.add_argument("runs", nargs="+", help="run folders")
+    parser.add_argument("--out", required=True, help="image file, e.g. curves.png")
+    parser.add_argument("--label", action="append", help="legend label per run (default: folder names)")
+    args = parser.parse_args(argv)
+
+    def body() -> int:
+        from swarm.train.plot import PlotError, plot_runs
+
+        if args.label and len(args.label) != len(args.runs):
+            raise UserError(f"{len(args.label)} --label for {len(args.runs)} runs")
+        try:
+            print(plot_runs(args.runs, args.out, args.label))
+        except PlotError as error:
+            raise UserError(str(error)) from None
+        return 0
+
+    return guarded(body)
 
 
 def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv[1:] if argv is None else argv
-    print(USAGE, file=sys.stdout if argv in ([], ["-h"], ["--help"]) else sys.stderr)
-    return 0 if argv in (["-h"], ["--help"]) else 2
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv and argv[0] == "plot":
+        return plot_main(argv[1:])
+    return train_main(argv)
 
 
 if __name__ == "__main__":

@@ -18,6 +18,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--render", metavar="OUT.gif|.mp4|.html", help="draw the episode (see swarm-replay)")
     parser.add_argument("-O", dest="overrides", action="append", default=[], metavar="KEY.PATH=VALUE",
                         help="override a mission value, e.g. -O run.duration=60 (repeatable)")
+    parser.add_argument("--policy", dest="policies", action="append", default=[], metavar="TEAM=POLICY.npz",
+                        help="run a team's neural entities (or a named policy) on a policy file (repeatable)")
     parser.add_argument("--list-plugins", action="store_true", help="list every plugin and its parameters")
     return parser
 
@@ -52,7 +54,14 @@ def main(argv: list[str] | None = None) -> int:
         if args.seed is not None and not 0 <= args.seed < 2**64:
             raise UserError(f"--seed must be in [0, 2**64), got {args.seed}")
         sim = Simulator(args.mission, args.overrides)
-        result = sim.run(seed=args.seed, record=bool(args.record or args.render))
+        from swarm.policy import PolicyError
+
+        policies = policy_args(args.policies)
+        try:
+            policies = sim.resolve_policies(policies)  # a file that does not fit the mission: exit 2
+        except PolicyError as error:
+            raise UserError(str(error)) from None
+        result = sim.run(seed=args.seed, policies=policies, record=bool(args.record or args.render))
         if args.record:
             result.save_replay(args.record)
         if args.render:
@@ -66,12 +75,30 @@ def main(argv: list[str] | None = None) -> int:
     return guarded(body)
 
 
+def policy_args(items: list[str]) -> dict:
+    """`--policy TEAM=path` values as {team: Policy}; a bad option or file is a UserError."""
+    from swarm import policy
+
+    out = {}
+    for item in items:
+        team, sep, path = item.partition("=")
+        if not sep or not team or not path:
+            raise UserError(f"--policy needs TEAM=POLICY.npz, got '{item}'")
+        if team in out:
+            raise UserError(f"--policy given twice for '{team}'")
+        try:
+            out[team] = policy.load(path)
+        except policy.PolicyError as error:
+            raise UserError(str(error)) from None
+    return out
+
+
 def render(result, out: str) -> None:
     from swarm import viz
 
     try:
         viz.render(result.replay, out)
-    except viz.ReplayError as error:
+    except (viz.ReplayError, viz.RenderError) as error:
         raise UserError(str(error)) from None
 
 

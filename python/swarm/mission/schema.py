@@ -54,6 +54,8 @@ ENTITY = (
     Field("motion", "plugin", plugin_kind="motion"),
     Field("controller", "plugin", None, plugin_kind="controller", doc="default: the motion model's own"),
     Field("autonomy", "plugin", plugin_kind="autonomy"),
+    Field("safety", "plugin", None, plugin_kind="safety", doc="default: none"),
+    Field("weapon", "plugin", None, plugin_kind="weapon", doc="default: unarmed"),
     Field("policy", "str", "", doc="name of a policy block"),
 )
 

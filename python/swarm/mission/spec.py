@@ -59,6 +59,8 @@ class EntitySpec:
     motion: PluginSpec
     controller: PluginSpec
     autonomy: PluginSpec
+    safety: PluginSpec | None
+    weapon: PluginSpec | None
     policy: str
 
 
@@ -88,7 +90,9 @@ class MissionSpec:
         """The plain dict `swarm._core.Engine` compiles."""
         from swarm import registry
 
-        def plugin(kind: str, spec: PluginSpec) -> dict:
+        def plugin(kind: str, spec: PluginSpec | None) -> dict:
+            if spec is None:
+                return {"name": "", "params": {}}
             return {"name": spec.name, "params": spec.engine_params(registry.find(kind, spec.name))}
 
         return {
@@ -113,6 +117,8 @@ class MissionSpec:
                     "motion": plugin("motion", e.motion),
                     "controller": plugin("controller", e.controller),
                     "autonomy": plugin("autonomy", e.autonomy),
+                    "safety": plugin("safety", e.safety),
+                    "weapon": plugin("weapon", e.weapon),
                     "policy": e.policy,
                 }
                 for e in self.entities

@@ -241,5 +241,7 @@ def _entity(ctx: Context, node, path: tuple, team_names: list[str], policy_names
                        "one of " + ", ".join(c.name for c in registry.plugins()
                                              if c.kind == "controller" and motion.name in c.pairs_with))
     autonomy = plugin(ctx, raw["autonomy"], path + ("autonomy",), "autonomy")
+    safety = None if raw["safety"] is None else plugin(ctx, raw["safety"], path + ("safety",), "safety")
+    weapon = None if raw["weapon"] is None else plugin(ctx, raw["weapon"], path + ("weapon",), "weapon")
     return EntitySpec(raw["team"], raw["count"], spawn, raw["heading_deg"], raw["speed"], raw["min_spacing"],
-                      motion, controller, autonomy, raw["policy"])
+                      motion, controller, autonomy, safety, weapon, raw["policy"])

@@ -1,0 +1,134 @@
+// Observations, obs_version 1. Everything relative is expressed in the observer's heading frame
+// (world rotated by -yaw about z: x ahead, y to the left, z up), so one policy serves both teams of a
+// mirrored scenario without knowing which side it is on. See docs/observations.md for the table.
+#include "engine/observation.h"
+
+#include <cmath>
+#include <limits>
+
+#include "engine/math.h"
+#include "engine/sensing.h"
+
+namespace swarm {
+namespace {
+
+// Rotation by -yaw about z: world -> heading frame.
+struct HeadingFrame {
+  double c, s;
+  explicit HeadingFrame(double yaw) : c(std::cos(yaw)), s(std::sin(yaw)) {}
+  Eigen::Vector3d operator()(const Eigen::Vector3d& w) const {
+    return {c * w.x() + s * w.y(), -s * w.x() + c * w.y(), w.z()};
+  }
+};
+
+void put3(float* out, const Eigen::Vector3d& v, double scale) {
+  for (int k = 0; k < 3; ++k) out[k] = static_cast<float>(v[k] / scale);
+}
+
+// A base slot: relative position and distance, both / D.
+void put_base(float* out, const HeadingFrame& frame, const Eigen::Vector3d& base, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d rel = base - p;
+  put3(out, frame(rel), kObsBaseScale);
+  out[3] = static_cast<float>(rel.norm() / kObsBaseScale);
+}
+
+}  // namespace
+
+void make_sense_buffers(const Model& m, Data& d) {
+  d.policy_col.assign(m.n_agent, -1);
+  if (m.needs_sensing) init_grids(d.grids, m.team_rows);
+  d.policy.resize(m.policy_nets.size());
+  for (size_t p = 0; p < m.policy_nets.size(); ++p) {
+    const PolicyNet& net = m.policy_nets[p];
+    PolicyBuffers& b = d.policy[p];
+    const int rows = static_cast<int>(net.rows.size());
+    b.params = Eigen::Map<const Eigen::VectorXf>(net.init_params.data(), net.n_params);
+    b.obs.setZero(net.layers.front(), rows);
+    b.act.resize(net.layers.size() - 1);
+    for (size_t l = 1; l < net.layers.size(); ++l) b.act[l - 1].setZero(net.layers[l], rows);
+    b.live.assign(rows, -1);
+    b.n_live = 0;
+  }
+}
+
+void observe(const Model& m, const Data& d, int row, float* out) {
+  const Eigen::Vector3d p = d.pos.col(row), v = d.vel.col(row);
+  const double yaw = d.att(2, row);
+  const HeadingFrame frame(yaw);
+  const int team = m.agent_team[row];
+
+  // 0-8: own state. Position is absolute (world frame) so the policy knows where the ground and the
+  // arena are; velocity is in the heading frame (forward speed, sideslip, climb rate).
+  put3(out, p, kObsPosScale);
+  out[3] = static_cast<float>(d.att(0, row) / kPi);
+  out[4] = static_cast<float>(d.att(1, row) / kPi);
+  out[5] = static_cast<float>(wrap_angle(yaw) / kPi);
+  put3(out + 6, frame(v), kObsVelScale);
+
+  // 9-16: home base, then the nearest enemy base (zeros with a single team).
+  put_base(out + 9, frame, m.teams[team].base, p);
+  if (const Team* enemy = m.nearest_enemy_base(team, p)) {
+    put_base(out + 13, frame, enemy->base, p);
+  } else {
+    for (int k = 13; k < 17; ++k) out[k] = 0.0f;
+  }
+
+  const double range = m.groups[m.agent_group[row]].sensor_range;
+  const double range2 = range > 0 ? range * range : std::numeric_limits<double>::infinity();
+
+  // 17-66: allies, nearest first. Their attitude is absolute for roll and pitch, and yaw relative to
+  // the observer's (wrapped), which is the heading-frame view of the same angle.
+  Neighbours allies;
+  query_grid(d.grids[team], d.pos, p, row, range2, kObsAllies, allies);
+  for (int s = 0; s < kObsAllies; ++s) {
+    float* slot = out + 17 + 10 * s;
+    if (s >= allies.count) {
+      for (int k = 0; k < 10; ++k) slot[k] = 0.0f;
+      continue;
+    }
+    const int j = allies.idx[s];
+    put3(slot, frame(d.pos.col(j) - p), kObsPosScale);
+    slot[3] = static_cast<float>(std::sqrt(allies.d2[s]) / kObsPosScale);
+    slot[4] = static_cast<float>(d.att(0, j) / kPi);
+    slot[5] = static_cast<float>(d.att(1, j) / kPi);
+    slot[6] = static_cast<float>(wrap_angle(d.att(2, j) - yaw) / kPi);
+    put3(slot + 7, frame(d.vel.col(j)), kObsVelScale);
+  }
+
+  // 67-101: enemies of every other team, merged into one nearest-first list.
+  Neighbours enemies;
+  for (size_t t = 0; t < m.teams.size(); ++t)
+    if (static_cast<int>(t) != team) query_grid(d.grids[t], d.pos, p, row, range2, kObsEnemies, enemies);
+  for (int s = 0; s < kObsEnemies; ++s) {
+    float* slot = out + 67 + 7 * s;
+    if (s >= enemies.count) {
+      for (int k = 0; k < 7; ++k) slot[k] = 0.0f;
+      continue;
+    }
+    const int j = enemies.idx[s];
+    put3(slot, frame(d.pos.col(j) - p), kObsPosScale);
+    slot[3] = static_cast<float>(std::sqrt(enemies.d2[s]) / kObsPosScale);
+    put3(slot + 4, frame(d.vel.col(j) - v), kObsVelScale);
+  }
+}
+
+void sense_stage(const Model& m, Data& d) {
+  if (!m.needs_sensing) return;
+  build_grids(d.grids, m.team_rows, d.pos, d.alive);
+  for (size_t p = 0; p < m.policy_nets.size(); ++p) {
+    PolicyBuffers& b = d.policy[p];
+    b.n_live = 0;
+    for (int row : m.policy_nets[p].rows) {
+      if (!d.alive[row]) {
+        d.policy_col[row] = -1;
+        continue;
+      }
+      const int col = b.n_live++;
+      b.live[col] = row;
+      d.policy_col[row] = col;
+      observe(m, d, row, b.obs.col(col).data());
+    }
+  }
+}
+
+}  // namespace swarm

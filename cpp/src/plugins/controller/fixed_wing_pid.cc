@@ -1,0 +1,143 @@
+// `fixed_wing_pid`: the cascaded autopilot of SPEC §3 for fixed_wing_6dof, by successive loop closure
+// (Beard & McLain ch. 6):
+//   lateral:      course error (wrapped) -> desired roll (+-max_roll) -> aileron (roll PD on the gyro rate p)
+//                 sideslip -> rudder (coordinated turns)
+//   longitudinal: altitude error -> desired pitch (+-max_pitch) -> elevator (pitch PD on q, around a trim);
+//                 airspeed error -> throttle (around a trim).
+// Beyond `altitude_zone` from the commanded altitude it switches to the book's climb/descend modes
+// (§6.5, altitude state machine): throttle at its limit and pitch holding airspeed, so the aircraft climbs
+// or descends without stalling; this is also what flies a power-off glide (max_throttle = 0).
+// The course is the ground track (wind included), falling back to yaw below 1 m/s ground speed.
+// Controls are written in the motion model's units: throttle [0, 1], surfaces in rad, Beard signs.
+#include <cmath>
+
+#include "engine/math.h"
+#include "engine/pid.h"
+#include "plugins/controller/pid_rate.h"
+#include "plugins/motion/fixed_wing_6dof.h"
+#include "plugins/motion/rigid_body.h"
+#include "swarm/data.h"
+#include "swarm/registry.h"
+
+namespace swarm {
+namespace {
+
+using namespace fixed_wing;
+
+enum Loop { kHeading = 0, kRoll, kAltitude, kPitch, kSpeed, kSpeedPitch, kSideslip, kLoops };
+
+class FixedWingPid final : public Controller {
+ public:
+  explicit FixedWingPid(const Params& p)
+      : heading_(loop_gains(p, "heading", deg2rad(p.get("max_roll_deg")), true)),
+        roll_(loop_gains(p, "roll", deg2rad(p.get("max_aileron_deg")), true)),
+        altitude_(loop_gains(p, "altitude", deg2rad(p.get("max_pitch_deg")), false)),
+        pitch_(loop_gains(p, "pitch", deg2rad(p.get("max_elevator_deg")), true)),
+        speed_(loop_gains(p, "speed", 1.0, false)),
+        speed_pitch_(loop_gains(p, "speed_pitch", deg2rad(p.get("max_pitch_deg")), false)),
+        sideslip_(loop_gains(p, "sideslip", deg2rad(p.get("max_rudder_deg")), true)),
+        zone_(p.get("altitude_zone")),
+        throttle_trim_(p.get("throttle_trim")),
+        elevator_trim_(deg2rad(p.get("elevator_trim_deg"))),
+        min_throttle_(p.get("min_throttle")),
+        max_throttle_(p.get("max_throttle")),
+        min_speed_(p.get("min_speed")),
+        max_speed_(p.get("max_speed")),
+        max_elevator_(deg2rad(p.get("max_elevator_deg"))) {}
+
+  int state_size() const override { return kLoops * kPidStateSize; }
+
+  void reset(const Model&, Data& d, int row) const override {
+    double* s = d.controller_state.col(row).data();
+    for (int k = 0; k < kLoops; ++k) pid_reset(s + k * kPidStateSize);
+  }
+
+  void control(const Model&, Data& d, int begin, int end, double dt) const override {
+    for (int i = begin; i < end; ++i) {
+      if (!d.alive[i]) continue;
+      double* s = d.controller_state.col(i).data();
+      auto loop = [s](Loop k) { return s + k * kPidStateSize; };
+      const auto x = d.motion_state.col(i);
+      const Quat e = x.segment<4>(kQuat);
+      const Eigen::Vector3d euler = quat_to_euler(e);  // NED phi, theta, psi
+      const AirData air = air_data(x.segment<3>(kVel), quat_to_dcm(e), x.segment<3>(kWind));
+      const double p = x(kRate), q = x(kRate + 1);
+
+      // Lateral: course (ENU, CCW) -> published roll (+ = left wing down) -> NED roll command -> aileron.
+      const double ground_speed = d.vel.col(i).head<2>().norm();
+      const double course = ground_speed > 1.0 ? std::atan2(d.vel(1, i), d.vel(0, i)) : d.att(2, i);
+      const double roll_cmd = pid_step(heading_, loop(kHeading), d.cmd.heading[i], course, dt);
+      d.controls(kAileron, i) = pid_step_rate(roll_, loop(kRoll), -roll_cmd, euler(0), p, dt);
+      // +rudder yaws the nose left (C_n_dr < 0), so a positive sideslip (wind from the right) takes -rudder.
+      d.controls(kRudder, i) = pid_step(sideslip_, loop(kSideslip), 0.0, air.beta, dt);
+
+      // Longitudinal, with the altitude state machine.
+      const double speed_cmd = clamp(d.cmd.speed[i], min_speed_, max_speed_);
+      const double altitude_error = d.cmd.altitude[i] - d.pos(2, i);
+      double pitch_cmd, throttle;
+      if (std::fabs(altitude_error) <= zone_) {
+        // Bumpless entry (episode start, or back from climb/descend): the integrator starts at the
+        // current angle of attack, the pitch that holds a level flight path, instead of at 0.
+        double* alt = loop(kAltitude);
+        if (alt[2] == 0.0 && altitude_.ki > 0.0) alt[0] = air.alpha / altitude_.ki;
+        pitch_cmd = pid_step(altitude_, loop(kAltitude), d.cmd.altitude[i], d.pos(2, i), dt);
+        throttle = throttle_trim_ + pid_step(speed_, loop(kSpeed), speed_cmd, air.airspeed, dt);
+        pid_reset(loop(kSpeedPitch));
+      } else {
+        // Too slow -> nose down: the pitch-for-airspeed loop's output is the negative of its PID.
+        pitch_cmd = -pid_step(speed_pitch_, loop(kSpeedPitch), speed_cmd, air.airspeed, dt);
+        throttle = altitude_error > 0 ? max_throttle_ : min_throttle_;
+        pid_reset(loop(kAltitude));
+        pid_reset(loop(kSpeed));
+      }
+      d.controls(kThrottle, i) = clamp(throttle, min_throttle_, max_throttle_);
+      // +elevator pitches the nose down (C_m_de < 0): the elevator is the trim minus the pitch PID.
+      const double pitch_out = pid_step_rate(pitch_, loop(kPitch), pitch_cmd, euler(1), q, dt);
+      d.controls(kElevator, i) = clamp(elevator_trim_ - pitch_out, -max_elevator_, max_elevator_);
+    }
+  }
+
+ private:
+  PidGains heading_, roll_, altitude_, pitch_, speed_, speed_pitch_, sideslip_;
+  double zone_, throttle_trim_, elevator_trim_, min_throttle_, max_throttle_, min_speed_, max_speed_;
+  double max_elevator_;
+};
+
+ParamTable fixed_wing_pid_params() {
+  ParamTable t;
+  add_loop_params(t, "heading", 1.2, 0.02, 0.0, 10.0, true, "course error -> desired roll");
+  add_loop_params(t, "roll", 0.4, 0.0, 0.03, 180.0, true, "roll error -> aileron (kd on p)");
+  add_loop_params(t, "altitude", 0.04, 0.004, 0.0, 25.0, false, "altitude error -> desired pitch");
+  add_loop_params(t, "pitch", 0.8, 0.0, 0.3, 180.0, true, "pitch error -> elevator (kd on q)");
+  add_loop_params(t, "speed", 0.15, 0.05, 0.0, 5.0, false, "airspeed error -> throttle");
+  add_loop_params(t, "speed_pitch", 0.08, 0.01, 0.0, 5.0, false, "climb/descend: airspeed error -> pitch");
+  add_loop_params(t, "sideslip", 1.0, 0.0, 0.0, 180.0, true, "sideslip -> rudder");
+  t.push_back(float_param("max_roll_deg", 45.0, "deg", 0.0, 89.0, "desired roll limit"));
+  t.push_back(float_param("max_pitch_deg", 20.0, "deg", 0.0, 89.0, "desired pitch limit"));
+  t.push_back(float_param("altitude_zone", 25.0, "m", 0.0, 1e6,
+                          "altitude hold within this error; climb/descend modes beyond (Beard & McLain §6.5)"));
+  t.push_back(float_param("throttle_trim", 0.27, "", 0.0, 1.0, "throttle feedforward in altitude hold"));
+  t.push_back(float_param("elevator_trim_deg", -6.5, "deg", -90.0, 90.0, "elevator feedforward"));
+  t.push_back(float_param("min_throttle", 0.0, "", 0.0, 1.0, "throttle floor (descend mode)"));
+  t.push_back(float_param("max_throttle", 1.0, "", 0.0, 1.0, "throttle ceiling (climb mode); 0 = power off"));
+  t.push_back(float_param("min_speed", 15.0, "m/s", 0.0, 1e3, "commanded airspeed floor"));
+  t.push_back(float_param("max_speed", 40.0, "m/s", 0.0, 1e3, "commanded airspeed ceiling"));
+  t.push_back(float_param("max_aileron_deg", 30.0, "deg", 0.0, 90.0, "aileron output limit"));
+  t.push_back(float_param("max_elevator_deg", 30.0, "deg", 0.0, 90.0, "elevator output limit"));
+  t.push_back(float_param("max_rudder_deg", 15.0, "deg", 0.0, 90.0, "rudder output limit"));
+  return t;
+}
+
+}  // namespace
+
+PluginInfo fixed_wing_pid_info() {
+  return {PluginKind::Controller,
+          "fixed_wing_pid",
+          "Cascaded PID autopilot (course/roll/aileron, altitude/pitch/elevator, airspeed/throttle, "
+          "sideslip/rudder) with climb/descend modes, for fixed_wing_6dof.",
+          fixed_wing_pid_params(),
+          [](const Params& p) { return std::make_unique<FixedWingPid>(p); },
+          {"fixed_wing_6dof"}};
+}
+
+}  // namespace swarm

@@ -1,0 +1,268 @@
+// `fixed_wing_6dof`: the paper's "6DoF fixed-wing", the small-UAV rigid-body model of Beard & McLain,
+// Small Unmanned Aircraft (2012), with its Aerosonde coefficients (SPEC §2).
+//  - Rigid body in NED/FRD (§3.3): p' = R v; v' = -w x v + F / m; e' = 1/2 Omega(w) e;
+//    w' = J^-1 (M - w x J w), written with the Gamma constants of eq. 3.13 (J has the Jxz product).
+//  - Forces and moments (§4.2, eqs. 4.18-4.20): lift and drag in the stability frame rotated into the body
+//    by alpha; side force and the three moments from the linear coefficients with nondimensional rates
+//    p b / 2Va, q c / 2Va, r b / 2Va. Thrust T = throttle * T_max along body x (SPEC §2, instead of the
+//    book's propeller model); gravity.
+//  - Stall (§4.2.2, eqs. 4.9-4.10): lift blends from C_L0 + C_La alpha to the flat plate
+//    2 sign(a) sin^2(a) cos(a) through sigma(a) = (1 + e^-M(a-a0) + e^M(a+a0)) /
+//    ((1 + e^-M(a-a0))(1 + e^M(a+a0))); drag blends from C_D0 + C_Da |alpha| + C_L^2 / (pi e AR) to the
+//    flat plate C_D0 + 2 sin^2(alpha). C_Da acts on |alpha| (the linear term is a small-alpha fit; on
+//    negative alpha it would make drag negative and let an unpowered glider gain energy); at trim
+//    (alpha > 0) this is the book's C_D0 + C_Da alpha.
+// RK4 over `substeps` per step with controls and wind held; the quaternion is renormalized after each.
+#include <cmath>
+
+#include "engine/disturbance.h"
+#include "plugins/motion/fixed_wing_6dof.h"
+#include "plugins/motion/motion_common.h"
+#include "plugins/motion/rigid_body.h"
+#include "swarm/data.h"
+#include "swarm/registry.h"
+
+namespace swarm {
+namespace {
+
+using namespace fixed_wing;
+using State = Eigen::Matrix<double, kIntegrated, 1>;
+using Vec3 = Eigen::Vector3d;
+
+// One aerodynamic coefficient table: the constant, alpha/beta and rate derivatives, and the surfaces.
+struct Coefficients {
+  double CL0, CL_alpha, CL_q, CL_de, CD0, CD_alpha, CD_q, CD_de, oswald;
+  double CY0, CY_beta, CY_p, CY_r, CY_da, CY_dr;
+  double Cl0, Cl_beta, Cl_p, Cl_r, Cl_da, Cl_dr;
+  double Cm0, Cm_alpha, Cm_q, Cm_de;
+  double Cn0, Cn_beta, Cn_p, Cn_r, Cn_da, Cn_dr;
+  double stall_alpha, stall_sharpness;
+};
+
+struct Controls {
+  double throttle, aileron, elevator, rudder;
+};
+
+class FixedWing6dof final : public MotionModel {
+ public:
+  explicit FixedWing6dof(const Params& p)
+      : mass_(p.get("mass")), jx_(p.get("Jx")), jy_(p.get("Jy")), jz_(p.get("Jz")), jxz_(p.get("Jxz")),
+        area_(p.get("S")), span_(p.get("b")), chord_(p.get("c")), rho_(p.get("rho")),
+        max_thrust_(p.get("max_thrust")), max_aileron_(deg2rad(p.get("max_aileron_deg"))),
+        max_elevator_(deg2rad(p.get("max_elevator_deg"))), max_rudder_(deg2rad(p.get("max_rudder_deg"))),
+        substeps_(p.get_int("substeps")), radius_(p.get("radius")), spawn_trim_(p.get_bool("spawn_trim")),
+        disturbance_(p) {
+    c_ = {p.get("CL0"), p.get("CL_alpha"), p.get("CL_q"), p.get("CL_de"), p.get("CD0"), p.get("CD_alpha"),
+          p.get("CD_q"), p.get("CD_de"), p.get("oswald"), p.get("CY0"), p.get("CY_beta"), p.get("CY_p"),
+          p.get("CY_r"), p.get("CY_da"), p.get("CY_dr"), p.get("Cl0"), p.get("Cl_beta"), p.get("Cl_p"),
+          p.get("Cl_r"), p.get("Cl_da"), p.get("Cl_dr"), p.get("Cm0"), p.get("Cm_alpha"), p.get("Cm_q"),
+          p.get("Cm_de"), p.get("Cn0"), p.get("Cn_beta"), p.get("Cn_p"), p.get("Cn_r"), p.get("Cn_da"),
+          p.get("Cn_dr"), deg2rad(p.get("stall_alpha_deg")), p.get("stall_sharpness")};
+    // Gamma constants of Beard & McLain eq. 3.13: the inverse of J with its xz product of inertia.
+    const double g = jx_ * jz_ - jxz_ * jxz_;
+    g1_ = jxz_ * (jx_ - jy_ + jz_) / g;
+    g2_ = (jz_ * (jz_ - jy_) + jxz_ * jxz_) / g;
+    g3_ = jz_ / g;
+    g4_ = jxz_ / g;
+    g5_ = (jz_ - jx_) / jy_;
+    g6_ = jxz_ / jy_;
+    g7_ = ((jx_ - jy_) * jx_ + jxz_ * jxz_) / g;
+    g8_ = jx_ / g;
+    induced_ = 1.0 / (kPi * c_.oswald * span_ * span_ / area_);  // 1 / (pi e AR), AR = b^2 / S
+  }
+
+  int state_size() const override { return kStateSize; }
+  int control_size() const override { return kControlSize; }
+  double radius() const override { return radius_; }
+
+  // Spawn pose -> state. With spawn_trim the aircraft starts at the wings-level angle of attack whose
+  // lift carries its weight at the spawn speed (linear lift, elevator at its moment trim), so an
+  // episode does not open with a sink while the controller catches up.
+  void reset(const Model&, Data& d, int row) const override {
+    auto s = d.motion_state.col(row);
+    const Vec3 v_ned = ned_enu(d.vel.col(row));
+    const double speed = v_ned.norm();
+    const double psi = wrap_angle(0.5 * kPi - d.att(2, row));
+    const double alpha = spawn_trim_ ? trim_alpha(speed) : 0.0;
+    s.segment<3>(kPos) = ned_enu(d.pos.col(row));
+    s.segment<3>(kVel) = Vec3(speed * std::cos(alpha), 0.0, speed * std::sin(alpha));
+    s.segment<4>(kQuat) = euler_to_quat(-d.att(0, row), d.att(1, row) + alpha, psi);
+    s.segment<3>(kRate).setZero();
+    double wind[3];
+    disturbance_.reset_wind(d.agent_rng[row], wind);
+    s.segment<3>(kWind) = Vec3(wind[0], wind[1], wind[2]);
+    publish(d, row);
+  }
+
+  void step(const Model&, Data& d, int begin, int end, double dt) const override {
+    const double h = dt / substeps_;
+    for (int i = begin; i < end; ++i) {
+      if (!d.alive[i]) continue;
+      Rng& rng = d.agent_rng[i];
+      const Controls u{disturbance_.actuate(rng, d.controls(kThrottle, i), 0.0, 1.0),
+                       disturbance_.actuate(rng, d.controls(kAileron, i), -max_aileron_, max_aileron_),
+                       disturbance_.actuate(rng, d.controls(kElevator, i), -max_elevator_, max_elevator_),
+                       disturbance_.actuate(rng, d.controls(kRudder, i), -max_rudder_, max_rudder_)};
+      auto col = d.motion_state.col(i);
+      const Vec3 wind = col.segment<3>(kWind);
+      State x = col.head<kIntegrated>();
+      auto f = [&](const State& s) { return derivative(s, u, wind); };
+      for (int k = 0; k < substeps_; ++k) {
+        x = rk4_step(x, h, f);
+        quat_normalize(x.segment<4>(kQuat));
+      }
+      col.head<kIntegrated>() = x;
+      disturbance_.step_wind(rng, col.data() + kWind, dt);
+      publish(d, i);
+    }
+  }
+
+ private:
+  // Lift and drag coefficients of the wing at angle of attack `alpha`, stall included (eqs. 4.9-4.10).
+  // sa, ca: sin and cos of alpha, passed in because the caller has them from the air velocity.
+  void lift_drag(double alpha, double sa, double ca, double& cl, double& cd) const {
+    const double m = c_.stall_sharpness, a0 = c_.stall_alpha;
+    // exp arguments are capped: beyond ~700 they overflow, and the blend is already 0 or 1 there.
+    const double e1 = std::exp(clamp(-m * (alpha - a0), -600.0, 600.0));
+    const double e2 = std::exp(clamp(m * (alpha + a0), -600.0, 600.0));
+    const double sigma = (1.0 + e1 + e2) / ((1.0 + e1) * (1.0 + e2));
+    const double cl_linear = c_.CL0 + c_.CL_alpha * alpha;
+    const double cl_plate = 2.0 * (alpha >= 0 ? 1.0 : -1.0) * sa * sa * ca;
+    cl = (1.0 - sigma) * cl_linear + sigma * cl_plate;
+    const double cd_attached = c_.CD0 + c_.CD_alpha * std::fabs(alpha) + cl_linear * cl_linear * induced_;
+    const double cd_plate = c_.CD0 + 2.0 * sa * sa;
+    cd = (1.0 - sigma) * cd_attached + sigma * cd_plate;
+  }
+
+  State derivative(const State& s, const Controls& u, const Vec3& wind_ned) const {
+    const Vec3 v = s.segment<3>(kVel);
+    const Quat e = s.segment<4>(kQuat);
+    const Vec3 w = s.segment<3>(kRate);
+    const double p = w(0), q = w(1), r = w(2);
+    const Eigen::Matrix3d rot = quat_to_dcm(e);
+    const AirData air = air_data(v, rot, wind_ned);
+    const double va = air.airspeed;
+    const double qbar_s = 0.5 * rho_ * va * va * area_;
+    // Nondimensional rates p b / 2Va etc.; at (near) zero airspeed the dynamic pressure is zero anyway.
+    const double inv_2va = va > 1e-3 ? 0.5 / va : 0.0;
+    const double pn = p * span_ * inv_2va, qn = q * chord_ * inv_2va, rn = r * span_ * inv_2va;
+    const double alpha = air.alpha, beta = air.beta;
+
+    // sin and cos of alpha straight from the air velocity's xz components (cheaper than sin(atan2)).
+    const double uw = std::sqrt(air.air_body.x() * air.air_body.x() + air.air_body.z() * air.air_body.z());
+    const double ca = uw > 1e-9 ? air.air_body.x() / uw : 1.0, sa = uw > 1e-9 ? air.air_body.z() / uw : 0.0;
+    double cl, cd;
+    lift_drag(alpha, sa, ca, cl, cd);
+    const double lift = qbar_s * (cl + c_.CL_q * qn + c_.CL_de * u.elevator);
+    const double drag = qbar_s * (cd + c_.CD_q * qn + c_.CD_de * u.elevator);
+    const Vec3 gravity_body = rot.transpose() * Vec3(0.0, 0.0, mass_ * kGravity);
+    Vec3 force;
+    force.x() = -ca * drag + sa * lift + u.throttle * max_thrust_;
+    force.y() = qbar_s * (c_.CY0 + c_.CY_beta * beta + c_.CY_p * pn + c_.CY_r * rn + c_.CY_da * u.aileron +
+                          c_.CY_dr * u.rudder);
+    force.z() = -sa * drag - ca * lift;
+    force += gravity_body;
+
+    const double ell = qbar_s * span_ * (c_.Cl0 + c_.Cl_beta * beta + c_.Cl_p * pn + c_.Cl_r * rn +
+                                         c_.Cl_da * u.aileron + c_.Cl_dr * u.rudder);
+    const double em = qbar_s * chord_ * (c_.Cm0 + c_.Cm_alpha * alpha + c_.Cm_q * qn + c_.Cm_de * u.elevator);
+    const double en = qbar_s * span_ * (c_.Cn0 + c_.Cn_beta * beta + c_.Cn_p * pn + c_.Cn_r * rn +
+                                        c_.Cn_da * u.aileron + c_.Cn_dr * u.rudder);
+
+    State ds;
+    ds.segment<3>(kPos) = rot * v;
+    ds.segment<3>(kVel) = -w.cross(v) + force / mass_;
+    ds.segment<4>(kQuat) = quat_rate(e, w);
+    ds(kRate + 0) = g1_ * p * q - g2_ * q * r + g3_ * ell + g4_ * en;
+    ds(kRate + 1) = g5_ * p * r - g6_ * (p * p - r * r) + em / jy_;
+    ds(kRate + 2) = g7_ * p * q - g1_ * q * r + g4_ * ell + g8_ * en;
+    return ds;
+  }
+
+  // Level, wings-level trim angle of attack at `speed`: lift = weight with the elevator that zeroes the
+  // pitching moment (C_m0 + C_ma a + C_mde de = 0), solved in closed form on the linear lift curve.
+  double trim_alpha(double speed) const {
+    if (speed < 1.0) return 0.0;
+    const double cl_needed = mass_ * kGravity / (0.5 * rho_ * speed * speed * area_);
+    // CL0 + CLa a + CLde de = cl_needed with de = -(Cm0 + Cma a) / Cmde.
+    const double k = c_.Cm_de != 0.0 ? c_.CL_de / c_.Cm_de : 0.0;
+    const double slope = c_.CL_alpha - k * c_.Cm_alpha;
+    if (slope <= 0.0) return 0.0;
+    return clamp((cl_needed - c_.CL0 + k * c_.Cm0) / slope, -c_.stall_alpha, c_.stall_alpha);
+  }
+
+  static void publish(Data& d, int i) {
+    const auto s = d.motion_state.col(i);
+    const Quat e = s.segment<4>(kQuat);
+    d.pos.col(i) = ned_enu(s.segment<3>(kPos));
+    d.vel.col(i) = ned_enu(quat_to_dcm(e) * Vec3(s.segment<3>(kVel)));
+    d.att.col(i) = euler_ned_to_att(quat_to_euler(e));
+  }
+
+  double mass_, jx_, jy_, jz_, jxz_, area_, span_, chord_, rho_, max_thrust_;
+  double max_aileron_, max_elevator_, max_rudder_;
+  int substeps_;
+  double radius_;
+  bool spawn_trim_;
+  Disturbance disturbance_;
+  Coefficients c_;
+  double g1_, g2_, g3_, g4_, g5_, g6_, g7_, g8_, induced_;
+};
+
+ParamTable fixed_wing_params() {
+  auto coef = [](const char* name, double value, const char* doc) {
+    return float_param(name, value, "", -1e3, 1e3, doc);
+  };
+  ParamTable t = {
+      float_param("mass", 13.5, "kg", 1e-3, 1e5, "mass (Aerosonde values of Beard & McLain, SPEC §2)"),
+      float_param("Jx", 0.8244, "kg m^2", 1e-6, 1e5, "roll moment of inertia"),
+      float_param("Jy", 1.135, "kg m^2", 1e-6, 1e5, "pitch moment of inertia"),
+      float_param("Jz", 1.759, "kg m^2", 1e-6, 1e5, "yaw moment of inertia"),
+      float_param("Jxz", 0.1204, "kg m^2", -1e5, 1e5, "xz product of inertia"),
+      float_param("S", 0.55, "m^2", 1e-4, 1e4, "wing area"),
+      float_param("b", 2.8956, "m", 1e-3, 1e3, "wing span"),
+      float_param("c", 0.18994, "m", 1e-3, 1e3, "mean chord"),
+      float_param("rho", 1.225, "kg/m^3", 0.0, 10.0, "air density (SPEC §0)"),
+      float_param("oswald", 0.9, "", 0.05, 1.0, "Oswald efficiency e in C_L^2 / (pi e AR)"),
+      coef("CL0", 0.28, "lift at zero alpha"), coef("CL_alpha", 3.45, "lift slope, 1/rad"),
+      coef("CL_q", 0.0, "lift per q c / 2Va"), coef("CL_de", -0.36, "lift per elevator rad"),
+      coef("CD0", 0.03, "parasitic drag"), coef("CD_alpha", 0.30, "drag per |alpha| rad"),
+      coef("CD_q", 0.0, "drag per q c / 2Va"), coef("CD_de", 0.0, "drag per elevator rad"),
+      coef("CY0", 0.0, "side force at zero sideslip"), coef("CY_beta", -0.98, "side force per beta"),
+      coef("CY_p", 0.0, "side force per p b / 2Va"), coef("CY_r", 0.0, "side force per r b / 2Va"),
+      coef("CY_da", 0.0, "side force per aileron rad"), coef("CY_dr", -0.17, "side force per rudder rad"),
+      coef("Cl0", 0.0, "roll moment at zero"), coef("Cl_beta", -0.12, "roll moment per beta"),
+      coef("Cl_p", -0.26, "roll damping"), coef("Cl_r", 0.14, "roll moment per r b / 2Va"),
+      coef("Cl_da", 0.08, "roll moment per aileron rad"), coef("Cl_dr", 0.105, "roll moment per rudder rad"),
+      coef("Cm0", -0.02338, "pitch moment at zero alpha"), coef("Cm_alpha", -0.38, "pitch stiffness"),
+      coef("Cm_q", -3.6, "pitch damping"), coef("Cm_de", -0.5, "pitch moment per elevator rad"),
+      coef("Cn0", 0.0, "yaw moment at zero"), coef("Cn_beta", 0.25, "weathercock stability"),
+      coef("Cn_p", 0.022, "yaw moment per p b / 2Va"), coef("Cn_r", -0.35, "yaw damping"),
+      coef("Cn_da", 0.06, "yaw moment per aileron rad"), coef("Cn_dr", -0.032, "yaw moment per rudder rad"),
+      float_param("stall_alpha_deg", 27.0, "deg", 1.0, 89.0, "alpha_0 of the stall blend (Beard & McLain 4.10)"),
+      float_param("stall_sharpness", 50.0, "", 1.0, 1e3, "M of the stall blend"),
+      float_param("max_thrust", 50.0, "N", 0.0, 1e5, "T = throttle * max_thrust along body x (SPEC §2)"),
+      float_param("max_aileron_deg", 30.0, "deg", 0.0, 90.0, "aileron deflection limit"),
+      float_param("max_elevator_deg", 30.0, "deg", 0.0, 90.0, "elevator deflection limit"),
+      float_param("max_rudder_deg", 15.0, "deg", 0.0, 90.0, "rudder deflection limit"),
+      int_param("substeps", 5, 1, 1000, "RK4 substeps per engine step"),
+      float_param("radius", 1.4478, "m", 0.01, 100.0, "collision sphere radius (default half span)"),
+      bool_param("spawn_trim", true, "spawn at the level-flight trim angle of attack for the spawn speed"),
+  };
+  add_disturbance_params(t);
+  return t;
+}
+
+}  // namespace
+
+PluginInfo fixed_wing_6dof_info() {
+  return {PluginKind::Motion,
+          "fixed_wing_6dof",
+          "6-DoF rigid-body small UAV (Beard & McLain, Aerosonde coefficients): quaternion attitude, RK4 "
+          "substeps, stall blend, wind and actuator noise. Controls: throttle, aileron, elevator, rudder (rad).",
+          fixed_wing_params(),
+          [](const Params& p) { return std::make_unique<FixedWing6dof>(p); },
+          {"fixed_wing_pid"}};
+}
+
+}  // namespace swarm

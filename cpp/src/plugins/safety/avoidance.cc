@@ -1,0 +1,107 @@
+// `avoidance`: the paper's safety logic (SPEC §6), run between autonomy and controller, editing the
+// command columns in place, in this priority:
+//   1. ground: altitude below ground_altitude, or projected below it within ground_horizon seconds
+//      (z + horizon * vz < ground_altitude) -> climb to at least climb_altitude, holding the current heading;
+//   2. otherwise, any live agent (ally or enemy) within avoid_distance -> steer directly away from the
+//      nearest one: head for the point avoid_distance beyond us along the line from it to us, its
+//      altitude clamped to at least min_altitude (so a neighbour below pushes us up, one above pushes us
+//      down no lower than min_altitude);
+//   3. otherwise the autonomy's command stands.
+// When it overrides it clears has_target, so target-seeking controllers (simple_quadrotor_lqr) follow
+// heading and altitude. Firing (cmd.fire) is never touched: SPEC §6 "firing decisions are not affected".
+//
+// Neighbour search: a sort-and-sweep on x over the live agents in data.scratch_index (sized by make_data;
+// midair_sphere re-sorts it later in the step), then a binary search per agent for the window
+// [x - avoid_distance, x + avoid_distance]. O(n log n) per group, no allocation.
+#include <algorithm>
+#include <cmath>
+
+#include "swarm/data.h"
+#include "swarm/registry.h"
+
+namespace swarm {
+namespace {
+
+class Avoidance final : public Safety {
+ public:
+  explicit Avoidance(const Params& p)
+      : ground_altitude_(p.get("ground_altitude")),
+        ground_horizon_(p.get("ground_horizon")),
+        climb_altitude_(p.get("climb_altitude")),
+        avoid_distance_(p.get("avoid_distance")),
+        min_altitude_(p.get("min_altitude")) {}
+
+  void filter(const Model& m, Data& d, int begin, int end) const override {
+    auto& order = d.scratch_index;
+    int count = 0;
+    for (int i = 0; i < m.n_agent; ++i)
+      if (d.alive[i]) order[count++] = i;
+    // Ties on x are broken by row so the order (and so the chosen neighbour among equals) is deterministic.
+    auto before = [&](int a, int b) { return d.pos(0, a) < d.pos(0, b) || (d.pos(0, a) == d.pos(0, b) && a < b); };
+    std::sort(order.begin(), order.begin() + count, before);
+
+    for (int i = begin; i < end; ++i) {
+      if (!d.alive[i]) continue;
+      const Eigen::Vector3d p = d.pos.col(i);
+      if (p.z() < ground_altitude_ || p.z() + ground_horizon_ * d.vel(2, i) < ground_altitude_) {
+        d.cmd.altitude[i] = std::max(climb_altitude_, d.cmd.altitude[i]);
+        d.cmd.heading[i] = d.att(2, i);
+        d.cmd.has_target[i] = 0;
+        continue;
+      }
+      const int j = nearest_neighbour(d, order, count, i);
+      if (j < 0) continue;
+      const Eigen::Vector3d away = p - d.pos.col(j);
+      const double gap = away.norm();
+      // Coincident agents have no "away"; keep the heading and only enforce the altitude floor.
+      const Eigen::Vector3d goal = gap > 1e-9 ? Eigen::Vector3d(p + avoid_distance_ / gap * away) : p;
+      if (away.head<2>().norm() > 1e-9) d.cmd.heading[i] = std::atan2(away.y(), away.x());
+      else d.cmd.heading[i] = d.att(2, i);
+      d.cmd.altitude[i] = std::max(min_altitude_, goal.z());
+      d.cmd.target.col(i) = goal;
+      d.cmd.has_target[i] = 0;
+    }
+  }
+
+ private:
+  // Nearest live agent other than i within avoid_distance (3-D), or -1; the lower row wins ties.
+  int nearest_neighbour(const Data& d, const std::vector<int>& order, int count, int i) const {
+    const double x = d.pos(0, i), limit2 = avoid_distance_ * avoid_distance_;
+    const auto first = std::lower_bound(order.begin(), order.begin() + count, x - avoid_distance_,
+                                        [&](int a, double value) { return d.pos(0, a) < value; });
+    int best = -1;
+    double best2 = 0.0;
+    for (auto it = first; it != order.begin() + count && d.pos(0, *it) <= x + avoid_distance_; ++it) {
+      const int j = *it;
+      if (j == i) continue;
+      const double r2 = (d.pos.col(j) - d.pos.col(i)).squaredNorm();
+      if (r2 > limit2) continue;
+      if (best < 0 || r2 < best2 || (r2 == best2 && j < best)) {
+        best = j;
+        best2 = r2;
+      }
+    }
+    return best;
+  }
+
+  double ground_altitude_, ground_horizon_, climb_altitude_, avoid_distance_, min_altitude_;
+};
+
+}  // namespace
+
+PluginInfo avoidance_info() {
+  return {PluginKind::Safety,
+          "avoidance",
+          "Safety logic (SPEC §6): climb away from the ground, else steer away from the nearest agent within range.",
+          {
+              float_param("ground_altitude", 5.0, "m", -1e5, 1e5, "climb when below this altitude, or projected below it"),
+              float_param("ground_horizon", 3.0, "s", 0.0, 1e4, "projection time for the ground check (z + horizon * vz)"),
+              float_param("climb_altitude", 10.0, "m", -1e5, 1e5, "altitude commanded by the ground rule (at least)"),
+              float_param("avoid_distance", 10.0, "m", 0.0, 1e5, "steer away from the nearest agent within this distance"),
+              float_param("min_altitude", 10.0, "m", -1e5, 1e5, "lowest altitude commanded while steering away"),
+          },
+          [](const Params& p) { return std::make_unique<Avoidance>(p); },
+          {}};
+}
+
+}  // namespace swarm

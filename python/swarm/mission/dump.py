@@ -1,0 +1,45 @@
+"""A MissionSpec back to a mission tree (YAML syntax) that load_mission reads to the same spec: how a run
+folder keeps the resolved mission."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import yaml
+
+from swarm.mission.spec import MissionSpec, PluginSpec
+
+
+def _plugin(spec: PluginSpec | None) -> dict | None:
+    return None if spec is None else {"plugin": spec.name, **spec.params}
+
+
+def to_tree(spec: MissionSpec) -> dict:
+    entities = []
+    for e in spec.entities:
+        entity = {
+            "team": e.team, "count": e.count,
+            "spawn": {"x": list(e.spawn.x), "y": list(e.spawn.y), "z": list(e.spawn.z)},
+            "heading_deg": e.heading_deg, "speed": e.speed, "min_spacing": e.min_spacing,
+            "motion": _plugin(e.motion), "controller": _plugin(e.controller), "autonomy": _plugin(e.autonomy),
+        }
+        if e.policy:
+            entity["policy"] = e.policy
+        for kind in ("safety", "weapon"):
+            if getattr(e, kind) is not None:
+                entity[kind] = _plugin(getattr(e, kind))
+        entities.append(entity)
+    return {
+        "name": spec.name,
+        "run": {**dataclasses.asdict(spec.run), "end_conditions": list(spec.run.end_conditions)},
+        "teams": [{"name": t.name, "colour": list(t.colour), "base": list(t.base), "base_radius": t.base_radius}
+                  for t in spec.teams],
+        "entities": entities,
+        "interactions": [_plugin(i) for i in spec.interactions],
+        "score": _plugin(spec.score),
+        "policies": [{"name": p.name, "layers": list(p.layers), "activation": p.activation} for p in spec.policies],
+    }
+
+
+def dump_yaml(spec: MissionSpec) -> str:
+    return yaml.safe_dump(to_tree(spec), sort_keys=False)

@@ -1,0 +1,122 @@
+"""Policy files: a policy network's flat float32 parameter vector with the shape it was trained for.
+
+A file holds ``params`` (float32, SPEC §5 layout: per layer the weight matrix out x in row-major, then the
+bias), ``layers`` (sizes, input first), ``activation`` and ``obs_version`` (the observation layout the
+input layer was trained on, docs/observations.md). It is an ``.npz`` read with ``allow_pickle=False``, so
+loading a file never runs code from it.
+"""
+
+from __future__ import annotations
+
+import zipfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+OBS_VERSION = 1
+OBS_SIZE = 102
+N_OUTPUTS = 3
+DEFAULT_LAYERS = (OBS_SIZE, 200, 200, 50, N_OUTPUTS)
+ACTIVATIONS = ("tanh", "relu", "linear")
+FORMAT = "swarm-policy-1"
+_KEYS = ("params", "layers", "activation", "obs_version")
+
+
+class PolicyError(ValueError):
+    """A policy file or parameter vector is unreadable, malformed, or does not fit the mission."""
+
+
+def n_params(layers) -> int:
+    """Number of parameters of an MLP with these layer sizes (input first): sum of out*in + out."""
+    layers = [int(n) for n in layers]
+    return sum(o * i + o for i, o in zip(layers[:-1], layers[1:]))
+
+
+def layer_string(layers) -> str:
+    return "-".join(str(int(n)) for n in layers)
+
+
+@dataclass(frozen=True)
+class Policy:
+    """A parameter vector and the network shape it belongs to. ``source`` names its file, if any."""
+
+    params: np.ndarray
+    layers: tuple[int, ...] = DEFAULT_LAYERS
+    activation: str = "tanh"
+    obs_version: int = OBS_VERSION
+    source: str | None = field(default=None, compare=False)
+
+    def __post_init__(self):
+        where = f"policy file {self.source}" if self.source else "policy"
+        layers = tuple(int(n) for n in self.layers)
+        if len(layers) < 2 or min(layers) < 1:
+            raise PolicyError(f"{where}: layers must be at least two positive sizes, got {list(self.layers)}")
+        if self.activation not in ACTIVATIONS:
+            raise PolicyError(f"{where}: unknown activation '{self.activation}' (one of {', '.join(ACTIVATIONS)})")
+        params = np.ascontiguousarray(self.params, dtype=np.float32)
+        if params.ndim != 1:
+            raise PolicyError(f"{where}: params must be a flat vector, got shape {params.shape}")
+        if params.size != n_params(layers):
+            raise PolicyError(f"{where}: {params.size} parameters do not fit layers {layer_string(layers)} "
+                              f"({n_params(layers)} parameters)")
+        if not np.all(np.isfinite(params)):
+            raise PolicyError(f"{where}: params contain NaN or infinite values")
+        object.__setattr__(self, "layers", layers)
+        object.__setattr__(self, "params", params)
+        object.__setattr__(self, "obs_version", int(self.obs_version))
+
+    @property
+    def n_params(self) -> int:
+        return int(self.params.size)
+
+    @property
+    def shape(self) -> str:
+        """The layer sizes as written in messages, e.g. '102-200-200-50-3'."""
+        return layer_string(self.layers)
+
+    def describe(self) -> str:
+        return f"policy file {self.source}" if self.source else "policy"
+
+
+def save(path: str | Path, params, layers=DEFAULT_LAYERS, activation: str = "tanh",
+         obs_version: int = OBS_VERSION) -> Path:
+    """Writes a policy file exactly at `path` (no extension is added). `params` may also be a Policy."""
+    if isinstance(params, Policy):
+        policy = params
+    else:
+        policy = Policy(np.asarray(params), tuple(layers), activation, obs_version)
+    path = Path(path)
+    with open(path, "wb") as f:  # a file object keeps numpy from appending ".npz" to the name
+        np.savez(f, format=np.str_(FORMAT), params=policy.params, layers=np.asarray(policy.layers, dtype=np.int64),
+                 activation=np.str_(policy.activation), obs_version=np.int64(policy.obs_version))
+    return path
+
+
+def load(path: str | Path) -> Policy:
+    """Reads a policy file; raises PolicyError naming the file if it is missing, damaged or incomplete."""
+    path = Path(path)
+    where = f"policy file {path}"
+    if not path.is_file():
+        raise PolicyError(f"{where}: no such file")
+    try:
+        with np.load(path, allow_pickle=False) as archive:
+            missing = [k for k in _KEYS if k not in archive.files]
+            if missing:
+                raise PolicyError(f"{where}: missing {', '.join(missing)} (not a swarm policy file?)")
+            values = {k: archive[k] for k in _KEYS}
+    except PolicyError:
+        raise
+    except (OSError, ValueError, EOFError, zipfile.BadZipFile, KeyError) as error:
+        raise PolicyError(f"{where}: cannot read it as a policy (.npz) file: {error}") from None
+    try:
+        layers = tuple(int(n) for n in np.asarray(values["layers"]).reshape(-1))
+        activation = str(values["activation"].item()) if values["activation"].ndim == 0 else None
+        obs_version = int(values["obs_version"].item())
+    except (TypeError, ValueError) as error:
+        raise PolicyError(f"{where}: malformed layers, activation or obs_version: {error}") from None
+    if activation is None:
+        raise PolicyError(f"{where}: activation must be a single string")
+    if not np.issubdtype(values["params"].dtype, np.floating):
+        raise PolicyError(f"{where}: params must be floating point, got {values['params'].dtype}")
+    return Policy(values["params"], layers, activation, obs_version, source=str(path))

@@ -1,0 +1,204 @@
+"""The training loop (paper Alg. 1 and 2 around the simulator): ask, evaluate on the pool, tell, log,
+checkpoint. A run is a pure function of its config: resuming from a checkpoint continues bit for bit."""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from swarm import policy as policy_files
+from swarm.evaluate import LocalPool, episode_seeds, noise_seed_sequence, test_seeds
+from swarm.mission import load_mission
+from swarm.mission.dump import dump_yaml
+from swarm.optim import make_optimizer
+from swarm.sim import Simulator
+from swarm.train import run_folder as rf
+from swarm.train.config import ConfigError, TrainConfig, check
+from swarm.train.progress import Progress
+
+SCORE_STATS = ("median", "q25", "q75", "min", "max")
+COLUMNS = (["iteration", "episodes", "wall_time"] + [f"train_{s}" for s in SCORE_STATS]
+           + [f"test_{s}" for s in SCORE_STATS]
+           + ["param_norm", "update_norm", "sigma_mean", "sigma_min", "sigma_max", "episodes_per_s",
+              "episode_time", "update_time"])
+# Columns that measure the machine rather than the run; everything else repeats bit for bit.
+TIMING_COLUMNS = ("wall_time", "episodes_per_s", "episode_time", "update_time")
+
+
+class TrainError(ValueError):
+    """The run cannot start: the mission, the folder or the settings do not allow it."""
+
+
+def score_stats(prefix: str, scores) -> dict:
+    if scores is None:
+        return {f"{prefix}_{s}": None for s in SCORE_STATS}
+    scores = np.asarray(scores, dtype=np.float64)
+    q25, median, q75 = np.percentile(scores, [25, 50, 75])
+    return {f"{prefix}_median": float(median), f"{prefix}_q25": float(q25), f"{prefix}_q75": float(q75),
+            f"{prefix}_min": float(scores.min()), f"{prefix}_max": float(scores.max())}
+
+
+@dataclass(frozen=True)
+class Target:
+    """What is optimized: one policy block, scored by one team."""
+
+    policy: str
+    team: str
+    layers: tuple[int, ...]
+    activation: str
+    n_params: int
+
+
+def choose_target(sim: Simulator, config: TrainConfig) -> Target:
+    policies = sim.policies
+    if not policies:
+        raise TrainError(f"mission {sim.mission.name} has no trainable policy: no entity group runs the "
+                         f"'neural' autonomy")
+    if config.policy:
+        if config.policy not in policies:
+            raise TrainError(f"policy: mission has no policy '{config.policy}'; expected one of {', '.join(policies)}")
+        info = policies[config.policy]
+    elif len(policies) == 1:
+        info = next(iter(policies.values()))
+    else:
+        raise TrainError(f"mission {sim.mission.name} has several policies ({', '.join(policies)}); "
+                         f"choose one with --policy")
+    if config.team:
+        if config.team not in info.teams:
+            raise TrainError(f"team: '{config.team}' does not run policy '{info.name}'; "
+                             f"expected one of {', '.join(info.teams)}")
+        team = config.team
+    elif len(info.teams) == 1:
+        team = info.teams[0]
+    else:
+        raise TrainError(f"policy '{info.name}' is run by teams {', '.join(info.teams)}; choose whose score "
+                         f"is the fitness with --team")
+    return Target(info.name, team, info.layers, info.activation, info.n_params)
+
+
+def prepare_folder(folder: Path, config: TrainConfig, resume: bool) -> None:
+    config_path = folder / rf.CONFIG
+    if config_path.exists():
+        stored = json.loads(config_path.read_text())
+        stored_identity = {k: v for k, v in stored.items() if k not in TrainConfig.RESUMABLE}
+        differing = sorted(k for k in set(stored_identity) | set(config.identity())
+                           if stored_identity.get(k) != config.identity().get(k))
+        if differing:
+            raise TrainError(f"{folder} already holds a different run (it differs in: {', '.join(differing)}); "
+                             f"choose another --out")
+        if not resume:
+            raise TrainError(f"{folder} already holds this run; pass --resume to continue it")
+    elif resume:
+        raise TrainError(f"{folder} holds no run to resume (no {rf.CONFIG})")
+    elif folder.exists() and any(folder.iterdir()):
+        raise TrainError(f"{folder} is not empty and holds no run; choose another --out")
+
+
+class Trainer:
+    def __init__(self, config: TrainConfig, resume: bool = False, progress: bool = True, runner=None):
+        self.config = check(config)
+        self.folder = Path(config.out)
+        self.mission = load_mission(config.mission, list(config.overrides))
+        self.sim = Simulator(self.mission)
+        self.target = choose_target(self.sim, config)
+        prepare_folder(self.folder, config, resume)
+        x0 = np.asarray(self.sim.initial_params(self.target.policy), dtype=np.float64)
+        try:
+            self.optimizer = make_optimizer(config.algo, x0, population=config.population, sigma=config.sigma,
+                                            lr=config.lr, **config.options)
+        except ValueError as error:
+            raise ConfigError(f"{config.algo}: {error}") from None
+        self.resume = resume
+        self.show_progress = progress
+        self.runner = runner
+        self.metrics = rf.MetricsLog(self.folder, COLUMNS)
+        self.iteration = 0
+        self.episodes = 0
+        self.wall_time = 0.0
+        self.best_score = -np.inf
+
+    # -- state ----------------------------------------------------------------------------------------
+    def _save_state(self) -> None:
+        arrays = {f"opt/{k}": np.asarray(v) for k, v in self.optimizer.state_dict().items()}
+        arrays.update(iteration=np.int64(self.iteration), episodes=np.int64(self.episodes),
+                      wall_time=np.float64(self.wall_time), best_score=np.float64(self.best_score))
+        rf.save_checkpoint(self.folder, arrays)
+
+    def _load_state(self) -> None:
+        state = rf.load_checkpoint(self.folder)
+        self.optimizer.load_state_dict({k[4:]: v for k, v in state.items() if k.startswith("opt/")})
+        self.iteration = int(state["iteration"])
+        self.episodes = int(state["episodes"])
+        self.wall_time = float(state["wall_time"])
+        self.best_score = float(state["best_score"])
+        self.metrics.truncate_after(self.iteration)
+
+    def _save_policy(self, name: str, params: np.ndarray) -> None:
+        path = self.folder / name
+        tmp = path.with_name(f".{name}.tmp")
+        policy_files.save(tmp, params.astype(np.float32), self.target.layers, self.target.activation)
+        tmp.replace(path)
+
+    # -- the loop -------------------------------------------------------------------------------------
+    def run(self) -> list[dict]:
+        """Trains up to config.iterations in total; returns the metrics rows written by this call."""
+        config = self.config
+        self.folder.mkdir(parents=True, exist_ok=True)
+        if self.resume and (self.folder / rf.CHECKPOINT).exists():
+            self._load_state()
+        else:
+            rf.atomic_text(self.folder / rf.CONFIG, json.dumps(config.to_dict(), indent=2) + "\n")
+            rf.atomic_text(self.folder / rf.MISSION, dump_yaml(self.mission))
+        per_iteration = config.population * config.episodes_per_sample  # N_k may grow for GASS; see below
+        progress = Progress(per_iteration * config.iterations, self.episodes, enabled=self.show_progress)
+        rows = []
+        with LocalPool(self.mission, config.workers, self.target.policy, self.target.n_params, self.runner) as pool:
+            while self.iteration < config.iterations:
+                rows.append(self._iteration(pool))
+                progress.total = max(progress.total, self.episodes)
+                progress.update(self.iteration, config.iterations, self.episodes, rows[-1]["train_median"])
+        return rows
+
+    def _iteration(self, pool: LocalPool) -> dict:
+        config, k = self.config, self.iteration
+        started = time.perf_counter()
+        population = self.optimizer.ask(noise_seed_sequence(config.seed, k))
+        seeds = [episode_seeds(config.seed, k, i, config.episodes_per_sample) for i in range(len(population))]
+        results = pool.evaluate(population, seeds)
+        evaluated = time.perf_counter()
+        fitness = np.array([r.mean_score(self.target.team) for r in results])
+        before = self.optimizer.mean.copy()
+        update = self.optimizer.tell(population, fitness)
+        updated = time.perf_counter()
+        self.episodes += len(population) * config.episodes_per_sample
+        test_scores = None
+        if config.test_every and (k + 1) % config.test_every == 0:
+            test = pool.evaluate_params(self.optimizer.mean, test_seeds(config.seed, config.test_episodes))
+            test_scores = test.scores[self.target.team]
+        # best.npz is the mean with the best test median; without test evaluations, the mean after the
+        # iteration with the best training median.
+        ranking = test_scores if config.test_every else fitness
+        if ranking is not None and np.median(ranking) > self.best_score:
+            self.best_score = float(np.median(ranking))
+            self._save_policy(rf.BEST, self.optimizer.mean)
+        self.iteration = k + 1
+        elapsed = time.perf_counter() - started
+        self.wall_time += elapsed
+        row = {"iteration": self.iteration, "episodes": self.episodes, "wall_time": self.wall_time,
+               **score_stats("train", fitness), **score_stats("test", test_scores),
+               "param_norm": float(np.linalg.norm(self.optimizer.mean)),
+               "update_norm": float(np.linalg.norm(self.optimizer.mean - before)),
+               "sigma_mean": float(update["sigma_mean"]), "sigma_min": float(update["sigma_min"]),
+               "sigma_max": float(update["sigma_max"]),
+               "episodes_per_s": len(population) * config.episodes_per_sample / max(evaluated - started, 1e-12),
+               "episode_time": evaluated - started, "update_time": updated - evaluated}
+        self.metrics.append(row)
+        self._save_policy(rf.LATEST, self.optimizer.mean)
+        if not (self.folder / rf.BEST).exists():  # before the first test, so the file is always there
+            self._save_policy(rf.BEST, self.optimizer.mean)
+        self._save_state()
+        return row
