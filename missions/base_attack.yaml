@@ -1,7 +1,6 @@
-# The paper's base attack (Fan, Theodorou, Reeder 2018, Sec. IV-A): 50 fixed-wing attackers against
-# 20 quadcopter defenders of the red base. Until the paper's flight models and the neural policy land,
-# the attackers fly the public code's simple aircraft straight at the enemy base and the defenders hold
-# their spawn points.
+# The paper's base attack (Fan, Theodorou, Reeder 2018, Sec. IV-A): 50 fixed-wing attackers flown by one
+# shared neural policy (102-200-200-50-3 tanh) against 20 quadcopters that defend the red base. Both
+# sides carry nose guns; the attackers' safety logic keeps them off the ground and off each other.
 name: base_attack
 run:
   dt: 0.1
@@ -17,24 +16,32 @@ teams:
   colour: [230, 50, 50]
   base: [1000, 0, 0]
   base_radius: 25
+policies:
+- name: attack
+  layers: [102, 200, 200, 50, 3]
+  activation: tanh
 entities:
 - team: blue
   count: 50
   heading_deg: 0
   speed: 25
   min_spacing: 5
+  policy: attack
   spawn:
     x: [-1050, -950]
     y: [-1000, 1000]
     z: [180, 220]
   motion:
-    plugin: simple_aircraft
+    plugin: fixed_wing_6dof
   controller:
-    plugin: simple_aircraft_pid
+    plugin: fixed_wing_pid
   autonomy:
-    plugin: waypoints
-    mode: enemy_base
+    plugin: neural
     speed: 25
+  safety:
+    plugin: avoidance
+  weapon:
+    plugin: gun
 - team: red
   count: 20
   heading_deg: 180
@@ -45,14 +52,16 @@ entities:
     y: [-500, 500]
     z: [100, 300]
   motion:
-    plugin: simple_quadrotor
+    plugin: quadrotor
   controller:
-    plugin: simple_quadrotor_lqr
+    plugin: quadrotor_pid
   autonomy:
-    plugin: straight
+    plugin: defender
+  weapon:
+    plugin: gun
 interactions:
 - plugin: ground_collision
-- plugin: midair_sphere
+- plugin: midair_fcl
 - plugin: base_collision
 score:
   plugin: combat_score

@@ -1,5 +1,6 @@
-# The base attack with the models the paper's public code flew (SPEC §2): simple_aircraft and
-# simple_quadrotor with their scripted controllers, for comparison with the full models.
+# The base attack with the models the paper's public code actually flew (SPEC §2): simple_aircraft and
+# simple_quadrotor with their scripted controllers, the public code's noisy-cone gun and policy output
+# mapping. For comparison with base_attack and with the paper's published curves.
 name: base_attack_simple
 run:
   dt: 0.1
@@ -15,12 +16,17 @@ teams:
   colour: [230, 50, 50]
   base: [1000, 0, 0]
   base_radius: 25
+policies:
+- name: attack
+  layers: [102, 200, 200, 50, 3]
+  activation: tanh
 entities:
 - team: blue
   count: 50
   heading_deg: 0
   speed: 25
   min_spacing: 5
+  policy: attack
   spawn:
     x: [-1050, -950]
     y: [-1000, 1000]
@@ -30,9 +36,13 @@ entities:
   controller:
     plugin: simple_aircraft_pid
   autonomy:
-    plugin: waypoints
-    mode: enemy_base
-    speed: 25
+    plugin: neural
+    output_mapping: public_code
+  safety:
+    plugin: avoidance
+  weapon:
+    plugin: gun
+    hit_model: noisy_cone
 - team: red
   count: 20
   heading_deg: 180
@@ -47,7 +57,10 @@ entities:
   controller:
     plugin: simple_quadrotor_lqr
   autonomy:
-    plugin: straight
+    plugin: defender
+  weapon:
+    plugin: gun
+    hit_model: noisy_cone
 interactions:
 - plugin: ground_collision
 - plugin: midair_sphere

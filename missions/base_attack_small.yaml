@@ -1,5 +1,5 @@
-# A small base attack for tests, examples and quick training: 10 attackers against 4 defenders,
-# 600 m apart, 60 s.
+# A small base attack for tests, examples and quick training: 10 neural fixed-wing attackers against 4
+# quadcopter defenders, 600 m apart, 60 s.
 name: base_attack_small
 run:
   dt: 0.1
@@ -15,23 +15,30 @@ teams:
   colour: [230, 50, 50]
   base: [300, 0, 0]
   base_radius: 25
+policies:
+- name: attack
+  layers: [102, 200, 200, 50, 3]
+  activation: tanh
 entities:
 - team: blue
   count: 10
   heading_deg: 0
   speed: 25
+  policy: attack
   spawn:
     x: [-350, -250]
     y: [-200, 200]
     z: [80, 120]
   motion:
-    plugin: simple_aircraft
+    plugin: fixed_wing_6dof
   controller:
-    plugin: simple_aircraft_pid
+    plugin: fixed_wing_pid
   autonomy:
-    plugin: waypoints
-    mode: enemy_base
-    speed: 25
+    plugin: neural
+  safety:
+    plugin: avoidance
+  weapon:
+    plugin: gun
 - team: red
   count: 4
   heading_deg: 180
@@ -41,14 +48,17 @@ entities:
     y: [-100, 100]
     z: [40, 120]
   motion:
-    plugin: simple_quadrotor
+    plugin: quadrotor
   controller:
-    plugin: simple_quadrotor_lqr
+    plugin: quadrotor_pid
   autonomy:
-    plugin: straight
+    plugin: defender
+    station_radius: 100
+  weapon:
+    plugin: gun
 interactions:
 - plugin: ground_collision
-- plugin: midair_sphere
+- plugin: midair_fcl
 - plugin: base_collision
 score:
   kill: 10

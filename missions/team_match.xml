@@ -1,28 +1,35 @@
 <?xml version="1.0"?>
-<!-- The paper's team match (Sec. IV-B): 50 fixed-wing aircraft per side, mirrored about x = 0, each side
-     with its own base. Until the neural policy lands both sides fly straight at the enemy base. -->
+<!-- The paper's team match (Sec. IV-B): 50 fixed-wing aircraft per side, mirrored about x = 0, each side with
+     its own base and its own policy network. -->
 <mission name="team_match">
   <run dt="0.1" duration="200" seed="1" end_conditions="time_limit team_eliminated"/>
 
   <team name="blue" colour="40 110 255" base="-1100 0 0" base_radius="25"/>
   <team name="red" colour="230 50 50" base="1100 0 0" base_radius="25"/>
 
-  <entity team="blue" count="50" heading_deg="0" speed="25">
+  <policy name="blue_policy" layers="102 200 200 50 3" activation="tanh"/>
+  <policy name="red_policy" layers="102 200 200 50 3" activation="tanh"/>
+
+  <entity team="blue" count="50" heading_deg="0" speed="25" policy="blue_policy">
     <spawn x="-1050 -950" y="-1000 1000" z="180 220"/>
-    <motion plugin="simple_aircraft"/>
-    <controller plugin="simple_aircraft_pid"/>
-    <autonomy plugin="waypoints" mode="enemy_base" speed="25"/>
+    <motion plugin="fixed_wing_6dof"/>
+    <controller plugin="fixed_wing_pid"/>
+    <autonomy plugin="neural"/>
+    <safety plugin="avoidance"/>
+    <weapon plugin="gun"/>
   </entity>
 
-  <entity team="red" count="50" heading_deg="180" speed="25">
+  <entity team="red" count="50" heading_deg="180" speed="25" policy="red_policy">
     <spawn x="950 1050" y="-1000 1000" z="180 220"/>
-    <motion plugin="simple_aircraft"/>
-    <controller plugin="simple_aircraft_pid"/>
-    <autonomy plugin="waypoints" mode="enemy_base" speed="25"/>
+    <motion plugin="fixed_wing_6dof"/>
+    <controller plugin="fixed_wing_pid"/>
+    <autonomy plugin="neural"/>
+    <safety plugin="avoidance"/>
+    <weapon plugin="gun"/>
   </entity>
 
   <interaction plugin="ground_collision"/>
-  <interaction plugin="midair_sphere"/>
+  <interaction plugin="midair_fcl"/>
   <interaction plugin="base_collision"/>
 
   <score kill="10" base_hit="50" distance="1e-5"/>

@@ -1,4 +1,4 @@
-# A small team match for tests and quick training: 10 against 10, 60 s.
+# A small team match for tests and quick training: 10 against 10, 60 s, one policy per side.
 name: team_match_small
 run:
   dt: 0.1
@@ -14,42 +14,55 @@ teams:
   colour: [230, 50, 50]
   base: [450, 0, 0]
   base_radius: 25
+policies:
+- name: blue_policy
+  layers: [102, 200, 200, 50, 3]
+  activation: tanh
+- name: red_policy
+  layers: [102, 200, 200, 50, 3]
+  activation: tanh
 entities:
 - team: blue
   count: 10
   heading_deg: 0
   speed: 25
+  policy: blue_policy
   spawn:
     x: [-400, -300]
     y: [-200, 200]
     z: [80, 120]
   motion:
-    plugin: simple_aircraft
+    plugin: fixed_wing_6dof
   controller:
-    plugin: simple_aircraft_pid
+    plugin: fixed_wing_pid
   autonomy:
-    plugin: waypoints
-    mode: enemy_base
-    speed: 25
+    plugin: neural
+  safety:
+    plugin: avoidance
+  weapon:
+    plugin: gun
 - team: red
   count: 10
   heading_deg: 180
   speed: 25
+  policy: red_policy
   spawn:
     x: [300, 400]
     y: [-200, 200]
     z: [80, 120]
   motion:
-    plugin: simple_aircraft
+    plugin: fixed_wing_6dof
   controller:
-    plugin: simple_aircraft_pid
+    plugin: fixed_wing_pid
   autonomy:
-    plugin: waypoints
-    mode: enemy_base
-    speed: 25
+    plugin: neural
+  safety:
+    plugin: avoidance
+  weapon:
+    plugin: gun
 interactions:
 - plugin: ground_collision
-- plugin: midair_sphere
+- plugin: midair_fcl
 - plugin: base_collision
 score:
   kill: 10

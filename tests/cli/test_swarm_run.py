@@ -53,7 +53,7 @@ def test_record_writes_the_replay(tmp_path):
         assert t == 51 and n == 14
         assert replay["pos"].shape == (t, n, 3) and replay["att"].shape == (t, n, 3)
         assert replay["alive"].dtype == bool and replay["alive"].shape == (t, n)
-        assert set(replay["kind"]) == {"simple_aircraft", "simple_quadrotor"}
+        assert set(replay["kind"]) == {"fixed_wing_6dof", "quadrotor"}
         for key in ("shot_t", "kill_t", "collision_t", "base_hit_t", "team_names", "team_base"):
             assert key in replay
 

@@ -41,10 +41,11 @@ def test_default_seed_is_the_missions():
 def test_golden_score():
     """Pins one episode's outcome; a change here is a change in simulated behaviour and must be deliberate."""
     result = swarm.Simulator(MISSIONS / "team_match_small.xml").run(seed=7)
-    summary = {name: (t.losses, t.base_hits, t.midair_collisions, t.ground_collisions) for name, t in result.teams.items()}
+    summary = {name: (t.kills, t.losses, t.base_hits, t.midair_collisions, t.ground_collisions, t.shots, t.hits)
+               for name, t in result.teams.items()}
     assert (result.steps, summary) == GOLDEN_TEAM_MATCH_SMALL_SEED_7
     assert round(result.teams["blue"].score, 9) == GOLDEN_BLUE_SCORE
 
 
-GOLDEN_TEAM_MATCH_SMALL_SEED_7 = (600, {"blue": (8, 0, 8, 0), "red": (8, 0, 8, 0)})
-GOLDEN_BLUE_SCORE = -0.000821864
+GOLDEN_TEAM_MATCH_SMALL_SEED_7 = (600, {"blue": (3, 2, 0, 0, 0, 5, 3), "red": (2, 4, 1, 0, 0, 2, 2)})
+GOLDEN_BLUE_SCORE = 29.913248972

@@ -49,17 +49,17 @@ def test_unknown_key_in_xml_names_line_and_suggests(tmp_path):
 
 
 def test_unknown_plugin_parameter_in_yaml_suggests(tmp_path):
-    path = yaml_with(tmp_path, "    plugin: simple_aircraft\n", "    plugin: simple_aircraft\n    max_sped: 30\n")
+    path = yaml_with(tmp_path, "    plugin: fixed_wing_6dof\n", "    plugin: fixed_wing_6dof\n    max_thrst: 30\n")
     error = error_of(path)
-    assert str(error).startswith(f"{path}:{line_of(path, 'max_sped')}: entities[0].motion.max_sped: unknown key")
-    assert "(did you mean 'max_speed'?)" in str(error)
+    assert str(error).startswith(f"{path}:{line_of(path, 'max_thrst')}: entities[0].motion.max_thrst: unknown key")
+    assert "(did you mean 'max_thrust'?)" in str(error)
 
 
 def test_unknown_plugin_name_suggests(tmp_path):
-    path = xml_with(tmp_path, 'plugin="simple_aircraft"', 'plugin="simple_aircraf"')
+    path = xml_with(tmp_path, 'plugin="fixed_wing_6dof"', 'plugin="fixed_wing_6dfo"')
     message = str(error_of(path))
-    assert f":{line_of(path, 'simple_aircraf')}: entities[0].motion.plugin: unknown motion plugin 'simple_aircraf'" in message
-    assert "(did you mean 'simple_aircraft'?)" in message
+    assert f":{line_of(path, '6dfo')}: entities[0].motion.plugin: unknown motion plugin 'fixed_wing_6dfo'" in message
+    assert "(did you mean 'fixed_wing_6dof'?)" in message
 
 
 def test_wrong_type_in_yaml(tmp_path):
@@ -83,15 +83,15 @@ def test_value_out_of_range(tmp_path):
 
 
 def test_plugin_parameter_out_of_range(tmp_path):
-    path = xml_with(tmp_path, 'mode="enemy_base" speed="25"', 'mode="enemy_base" speed="5000"')
+    path = xml_with(tmp_path, '<autonomy plugin="neural"/>', '<autonomy plugin="neural" speed="5000"/>')
     assert "entities[0].autonomy.speed: value 5000 is out of range; expected a value in [0, 1000]" in str(error_of(path))
 
 
 def test_bad_choice_suggests(tmp_path):
-    path = xml_with(tmp_path, 'mode="enemy_base"', 'mode="enemy_bse"')
+    path = xml_with(tmp_path, '<weapon plugin="gun"/>', '<weapon plugin="gun" hit_model="noisy_con"/>')
     message = str(error_of(path))
-    assert "entities[0].autonomy.mode: 'enemy_bse' is not allowed; expected one of points, enemy_base" in message
-    assert "(did you mean 'enemy_base'?)" in message
+    assert "entities[0].weapon.hit_model: 'noisy_con' is not allowed; expected one of presented_area, noisy_cone" in message
+    assert "(did you mean 'noisy_cone'?)" in message
 
 
 def test_missing_required_field(tmp_path):
@@ -101,7 +101,7 @@ def test_missing_required_field(tmp_path):
 
 
 def test_malformed_xml_names_line(tmp_path):
-    path = xml_with(tmp_path, '<interaction plugin="midair_sphere"/>', '<interaction plugin="midair_sphere">')
+    path = xml_with(tmp_path, '<interaction plugin="midair_fcl"/>', '<interaction plugin="midair_fcl">')
     message = str(error_of(path))
     assert message.startswith(f"{path}:") and "malformed XML" in message
     assert error_of(path).line is not None

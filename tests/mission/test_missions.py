@@ -48,7 +48,7 @@ def test_paper_sizes_of_base_attack():
 def test_defaults_are_filled_from_the_registry():
     spec = swarm.load_mission(MISSIONS / "base_attack_small.yaml")
     blue = spec.entities[0]
-    assert blue.motion.params["max_speed"] == 40.0
+    assert blue.motion.params["max_thrust"] == 50.0 and blue.motion.params["substeps"] == 5
     assert spec.score.name == "combat_score" and spec.score.params["kill"] == 10.0
 
 
@@ -62,11 +62,11 @@ def test_controller_defaults_to_the_motion_models_own(write_mission):
 def test_overrides_change_values_by_name_and_index():
     spec = swarm.load_mission(MISSIONS / "base_attack_small.xml",
                               ["run.duration=30", "teams.red.base_radius=40", "entities.blue.count=3",
-                               "entities.1.motion.max_horizontal_speed=12", "score.kill=5"])
+                               "entities.1.motion.max_rotor=1100", "score.kill=5"])
     assert spec.run.duration == 30.0
     assert next(t for t in spec.teams if t.name == "red").base_radius == 40.0
     assert spec.entities[0].count == 3
-    assert spec.entities[1].motion.params["max_horizontal_speed"] == 12.0
+    assert spec.entities[1].motion.params["max_rotor"] == 1100.0
     assert spec.score.params["kill"] == 5.0
     assert swarm.load_mission(MISSIONS / "base_attack_small.xml", {"run.seed": 9}).run.seed == 9
 

@@ -127,7 +127,7 @@ def test_plot_draws_both_panels(reference_run, tmp_path):
 
 
 @pytest.mark.parametrize("args, fragment", [
-    ((str(MISSIONS / "base_attack_small.xml"),), "has no trainable policy"),
+    ((str(Path(__file__).parents[1] / "physics" / "missions" / "quadrotor.yaml"),), "has no trainable policy"),
     ((MISSION, "--population", "1"), "population"),
     ((MISSION, "--sigma", "-1"), "sigma: expected a number > 0"),
     ((MISSION, "--option", "elite_frac=2", "--algo", "cem"), "elite_frac"),

@@ -24,9 +24,18 @@ class Neural final : public PolicyAutonomy {
       : speed_(p.get("speed")),
         mapping_(p.get_int("output_mapping")),
         sensor_range_(p.get("sensor_range")),
-        auto_fire_(p.get_bool("auto_fire")) {}
+        auto_fire_(p.get_bool("auto_fire")),
+        hold_radius_(p.get("hold_radius")) {}
 
   double sensor_range() const override { return sensor_range_; }
+
+  // The held heading and altitude commands: what a target point at the agent itself means.
+  int state_size() const override { return 2; }
+
+  void reset(const Model&, Data& d, int row) const override {
+    d.autonomy_state(0, row) = d.att(2, row);
+    d.autonomy_state(1, row) = d.pos(2, row);
+  }
 
   void decide(const Model& m, Data& d, int begin, int end) const override {
     if (begin >= end) return;
@@ -44,9 +53,13 @@ class Neural final : public PolicyAutonomy {
         const Eigen::Vector3d ref = kTargetReach * o;  // heading frame
         const double c = std::cos(yaw), s = std::sin(yaw);
         const Eigen::Vector3d world(c * ref.x() - s * ref.y(), s * ref.x() + c * ref.y(), ref.z());
-        // atan2(0, 0) = 0: a zero output keeps the current heading.
-        d.cmd.heading[i] = wrap_angle(yaw + std::atan2(ref.y(), ref.x()));
-        d.cmd.altitude[i] = d.pos(2, i) + ref.z();
+        // A point within hold_radius of the agent gives no direction (atan2(0, 0) is arbitrary, and
+        // "the current yaw" would let noise and wind walk the heading away): the previous command
+        // holds instead, so an all-zero policy flies straight and level on its spawn heading.
+        if (ref.head<2>().norm() >= hold_radius_) d.autonomy_state(0, i) = wrap_angle(yaw + std::atan2(ref.y(), ref.x()));
+        if (std::fabs(ref.z()) >= hold_radius_) d.autonomy_state(1, i) = d.pos(2, i) + ref.z();
+        d.cmd.heading[i] = d.autonomy_state(0, i);
+        d.cmd.altitude[i] = d.autonomy_state(1, i);
         d.cmd.speed[i] = speed_;
         d.cmd.target.col(i) = d.pos.col(i) + world;
         d.cmd.has_target[i] = 1;
@@ -65,6 +78,7 @@ class Neural final : public PolicyAutonomy {
   int mapping_;
   double sensor_range_;
   bool auto_fire_;
+  double hold_radius_;
 };
 
 }  // namespace
@@ -83,6 +97,9 @@ PluginInfo neural_info() {
                           "neighbours farther than this are not observed; 0 = unlimited"),
               bool_param("auto_fire", true,
                          "request fire every step; the weapon still decides whether a shot is possible"),
+              float_param("hold_radius", 1.0, "m", 0.0, 100.0,
+                          "target_point: a target this close (horizontally / vertically) holds the previous "
+                          "heading / altitude command"),
           },
           [](const Params& p) { return std::make_unique<Neural>(p); },
           {}};
