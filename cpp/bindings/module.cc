@@ -1,5 +1,6 @@
 // swarm._core: the only file that includes pybind11. It converts the Python mission layer's plain
 // dicts into MissionConfig, exposes the registry, and runs episodes with the GIL released.
+#include <chrono>
 #include <limits>
 
 #include <pybind11/numpy.h>
@@ -205,8 +206,9 @@ class Engine {
  public:
   explicit Engine(const py::dict& config) : model_(compile(to_config(config))), data_(make_data(*model_)) {}
 
-  py::dict run(uint64_t seed, bool record, const py::dict& policies) {
+  py::dict run(uint64_t seed, bool record, const py::dict& policies, bool profile) {
     load_policies(policies);
+    data_.profile = profile;
     Recorder recorder;
     {
       py::gil_scoped_release release;
@@ -217,6 +219,13 @@ class Engine {
     out["sim_time"] = data_.time;
     out["teams"] = stats_as_python(*model_, data_);
     if (record) out["replay"] = replay_as_python(*model_, recorder);
+    if (profile) {
+      static const char* names[kStageCount] = {"sense", "policy", "autonomy", "safety", "control", "motion",
+                                                "interactions"};
+      py::dict seconds;
+      for (int s = 0; s < kStageCount; ++s) seconds[names[s]] = data_.stage_seconds[s];
+      out["stage_seconds"] = seconds;
+    }
     return out;
   }
 
@@ -252,6 +261,21 @@ class Engine {
     for (int k = 0; k < net.layers.back(); ++k)
       for (int j = 0; j < n; ++j) out.mutable_at(k, j) = act.back()(k, j);
     return out;
+  }
+
+  // Seconds for `repeats` bare forward passes over `n` agents: the floor an episode's policy stage is
+  // measured against (benchmarks/episode.py).
+  double time_policy_forward(const std::string& name, const FloatArray& params, int n, int repeats) const {
+    const PolicyNet& net = model_->policy_nets.at(net_index(name));
+    if (params.ndim() != 1 || params.shape(0) != net.n_params)
+      throw std::invalid_argument("policy '" + name + "' takes " + std::to_string(net.n_params) + " parameters");
+    Eigen::MatrixXf x = Eigen::MatrixXf::Constant(net.layers.front(), n, 0.1f);
+    std::vector<Eigen::MatrixXf> act;
+    for (size_t l = 1; l < net.layers.size(); ++l) act.emplace_back(net.layers[l], n);
+    py::gil_scoped_release release;
+    const auto start = std::chrono::steady_clock::now();
+    for (int r = 0; r < repeats; ++r) mlp_forward(net, params.data(), x, n, act);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
 
   // Every network: name, layers, activation, n_params, the teams and number of agents that run it.
@@ -324,10 +348,13 @@ PYBIND11_MODULE(_core, m) {
   m.def("plugin_registry", &registry_as_python, "Every plugin's kind, name, doc and parameter table.");
   py::class_<Engine>(m, "Engine")
       .def(py::init<const py::dict&>(), py::arg("config"))
-      .def("run", &Engine::run, py::arg("seed"), py::arg("record") = false, py::arg("policies") = py::dict())
+      .def("run", &Engine::run, py::arg("seed"), py::arg("record") = false, py::arg("policies") = py::dict(),
+           py::arg("profile") = false)
       .def("observe", &Engine::observe, py::arg("seed"))
       .def("policy_forward", &Engine::policy_forward, py::arg("name"), py::arg("params"), py::arg("obs"))
       .def("initial_policy", &Engine::initial_policy, py::arg("name"))
+      .def("time_policy_forward", &Engine::time_policy_forward, py::arg("name"), py::arg("params"), py::arg("n"),
+           py::arg("repeats"))
       .def_property_readonly("policies", &Engine::policies)
       .def_property_readonly("n_agent", &Engine::n_agent)
       .def_property_readonly("agent_team", &Engine::agent_team)

@@ -21,13 +21,15 @@ class Engine:
     def __init__(self, config: dict[str, Any]) -> None:
         """Compiles MissionSpec.engine_config(); raises ValueError naming the bad part."""
     def run(self, seed: int, record: bool = False, policies: dict[str, npt.NDArray[np.float32]] = ...,
-            ) -> dict[str, Any]:
-        """One episode with the GIL released: {steps, sim_time, teams: {name: stats}, replay?}."""
+            profile: bool = False) -> dict[str, Any]:
+        """One episode with the GIL released: {steps, sim_time, teams: {name: stats}, replay?, stage_seconds?}."""
     def observe(self, seed: int) -> npt.NDArray[np.float32]:
         """The (102, n) observations right after reset(seed)."""
     def policy_forward(self, name: str, params: npt.NDArray[np.float32], obs: npt.NDArray[np.float32],
                        ) -> npt.NDArray[np.float32]:
         """The named network's outputs (n_out, n) for observations (n_in, n)."""
+    def time_policy_forward(self, name: str, params: npt.NDArray[np.float32], n: int, repeats: int) -> float:
+        """Seconds for `repeats` bare forward passes of the named network over `n` agents."""
     def initial_policy(self, name: str) -> npt.NDArray[np.float32]:
         """The network's LeCun-uniform initial parameters, seeded by the mission's run.seed."""
     @property

@@ -42,6 +42,7 @@ class EpisodeResult:
     wall_time: float
     teams: dict[str, TeamResult]
     replay: dict | None = None
+    stage_seconds: dict[str, float] | None = None  # per stage of the step, when run with profile=True
 
     def to_dict(self) -> dict:
         return {
@@ -171,8 +172,9 @@ class Simulator:
                 f"({info.shape}) needs {info.n_params}")
         return params
 
-    def run(self, seed: int | None = None, policies: dict | None = None, record: bool = False) -> EpisodeResult:
-        """One episode. `seed` defaults to the mission's run.seed.
+    def run(self, seed: int | None = None, policies: dict | None = None, record: bool = False,
+            profile: bool = False) -> EpisodeResult:
+        """One episode. `seed` defaults to the mission's run.seed; `profile` times each stage of the step.
 
         `policies` maps a team name (the policy its neural entities run) or a policy name to a Policy, a flat
         float32 vector or a policy file path; networks not given run their seeded initial parameters.
@@ -182,10 +184,11 @@ class Simulator:
         if not 0 <= seed < 2**64:
             raise ValueError(f"seed must be in [0, 2**64), got {seed}")
         start = time.perf_counter()
-        raw = self._engine.run(seed, record, params)
+        raw = self._engine.run(seed, record, params, profile)
         wall = time.perf_counter() - start
         teams = {name: TeamResult(**{k: stats[k] for k in STAT_NAMES}) for name, stats in raw["teams"].items()}
         replay = None
         if record:
             replay = build_replay(self.mission, self._engine.agent_team, self._engine.agent_kind, raw["replay"])
-        return EpisodeResult(self.mission.name, seed, raw["steps"], raw["sim_time"], wall, teams, replay)
+        return EpisodeResult(self.mission.name, seed, raw["steps"], raw["sim_time"], wall, teams, replay,
+                             raw.get("stage_seconds"))

@@ -69,6 +69,11 @@ struct PolicyBuffers {
   int n_live = 0;
 };
 
+// Stages timed by Data::profile, in step order (motion includes the non-finite check, interactions
+// the weapons).
+enum StageId { kStageSense, kStagePolicy, kStageAutonomy, kStageSafety, kStageControl, kStageMotion,
+               kStageInteractions, kStageCount };
+
 struct Data {
   double time = 0.0;
   int steps = 0;
@@ -90,6 +95,8 @@ struct Data {
   std::vector<Event> events;   // this step's events; capacity reserved by make_data
   std::vector<TeamStats> stats;  // (n_team) running totals
   std::vector<int> scratch_index;  // (n) work space for broadphase sorts
+  bool profile = false;            // accumulate stage_seconds in step()
+  double stage_seconds[kStageCount] = {};
   std::vector<TeamGrid> grids;          // (n_team) spatial index, used when model.needs_sensing
   std::vector<PolicyBuffers> policy;    // (n_policy_net)
   std::vector<int> policy_col;          // (n) column of each agent in its policy's buffers, or -1

@@ -81,7 +81,7 @@ struct Model {
   std::vector<PolicyConfig> policies;
   std::vector<PolicyNet> policy_nets;  // every declared policy, plus the implicit "default" if used
   std::vector<std::vector<int>> team_rows;  // (n_team) agent rows of each team, ascending
-  bool needs_sensing = false;  // some group runs a policy, so the sense stage has work to do
+  bool needs_sensing = false;  // some group runs a policy or queries neighbours: build the spatial index
 
   // The enemy base nearest to `p` for an agent of `team`, or nullptr with a single team.
   const Team* nearest_enemy_base(int team, const Eigen::Vector3d& p) const;

@@ -13,6 +13,8 @@ struct Data;
 class Plugin {
  public:
   virtual ~Plugin() = default;
+  // True for plugins that query the spatial index (data.grids); the engine then builds it each step.
+  virtual bool uses_neighbours() const { return false; }
 };
 
 // Integrates one vehicle type; owns the agent's pos/vel/att rows in Data and its motion_state column.

@@ -112,6 +112,11 @@ std::shared_ptr<const Model> compile(const MissionConfig& config) {
   }
   for (const auto& g : config.groups) add_group(*model, g);
   link_policies(*model);
+  for (const Group& g : model->groups) {
+    const bool queries = g.autonomy->uses_neighbours() || (g.safety && g.safety->uses_neighbours()) ||
+                         (g.weapon && g.weapon->uses_neighbours());
+    model->needs_sensing = model->needs_sensing || (queries && g.end > g.begin);
+  }
   if (model->n_agent == 0) throw std::invalid_argument("a mission needs at least one agent");
   for (const auto& c : config.interactions) model->interactions.push_back(instantiate<Interaction>(PluginKind::Interaction, c));
   for (const auto& c : config.end_conditions)

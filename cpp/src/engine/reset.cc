@@ -32,6 +32,7 @@ void reset(const Model& m, Data& d, uint64_t seed) {
   d.time = 0.0;
   d.steps = 0;
   d.done = false;
+  for (double& seconds : d.stage_seconds) seconds = 0.0;
   d.events.clear();
   for (auto& s : d.stats) s = TeamStats{};
   d.motion_state.setZero();

@@ -34,4 +34,28 @@ void build_grids(std::vector<TeamGrid>& grids, const std::vector<std::vector<int
 void query_grid(const TeamGrid& grid, const Eigen::Matrix3Xd& pos, const Eigen::Vector3d& q, int exclude,
                 double range2, int k, Neighbours& best);
 
+// Calls fn(j, d2) for every agent j of `grid` within `range` of q (3-D distance, d2 its square), in cell
+// order. Visits only the cells overlapping the square of half-width `range` around q.
+template <typename Fn>
+void for_each_within(const TeamGrid& g, const Eigen::Matrix3Xd& pos, const Eigen::Vector3d& q, double range, Fn&& fn) {
+  if (g.n_items == 0) return;
+  const double h = g.cell;
+  const double x_lo = (q.x() - range - g.x0) / h, x_hi = (q.x() + range - g.x0) / h;
+  const double y_lo = (q.y() - range - g.y0) / h, y_hi = (q.y() + range - g.y0) / h;
+  if (x_hi < 0 || y_hi < 0 || x_lo >= g.nx || y_lo >= g.ny) return;
+  const int ix0 = x_lo < 0 ? 0 : static_cast<int>(x_lo), ix1 = x_hi >= g.nx ? g.nx - 1 : static_cast<int>(x_hi);
+  const int iy0 = y_lo < 0 ? 0 : static_cast<int>(y_lo), iy1 = y_hi >= g.ny ? g.ny - 1 : static_cast<int>(y_hi);
+  const double range2 = range * range;
+  for (int iy = iy0; iy <= iy1; ++iy) {
+    for (int ix = ix0; ix <= ix1; ++ix) {
+      const int c = iy * g.nx + ix;
+      for (int s = g.start[c]; s < g.start[c + 1]; ++s) {
+        const int j = g.items[s];
+        const double d2 = (pos.col(j) - q).squaredNorm();
+        if (d2 <= range2) fn(j, d2);
+      }
+    }
+  }
+}
+
 }  // namespace swarm

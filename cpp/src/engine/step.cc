@@ -1,9 +1,11 @@
 // step(): the fixed stage order of DESIGN.md. Each stage is a loop over groups (one virtual call per
 // group) or over interaction plugins; nothing here allocates.
+#include <chrono>
 #include <cmath>
 
 #include "engine/mlp.h"
 #include "engine/observation.h"
+#include "engine/sensing.h"
 #include "swarm/engine.h"
 
 namespace swarm {
@@ -19,6 +21,12 @@ void safety_stage(const Model& m, Data& d) {
 }
 
 void weapon_stage(const Model& m, Data& d) {
+  bool armed = false;
+  for (const Group& g : m.groups) armed = armed || g.weapon;
+  if (!armed) return;
+  // Guns aim at where agents are after this step's motion, so the index built by the sense stage is
+  // rebuilt here (O(n)).
+  if (m.needs_sensing) build_grids(d.grids, m.team_rows, d.pos, d.alive);
   for (const Group& g : m.groups)
     if (g.weapon) g.weapon->fire(m, d, g.begin, g.end);
 }
@@ -60,21 +68,39 @@ bool end_stage(const Model& m, const Data& d) {
   return false;
 }
 
+// Runs one stage, adding its wall time to data.stage_seconds when profiling (off: one branch).
+template <typename Stage>
+void timed(Data& d, StageId id, Stage&& stage) {
+  if (!d.profile) {
+    stage();
+    return;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  stage();
+  d.stage_seconds[id] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 }  // namespace
 
 void step(const Model& m, Data& d) {
   d.events.clear();
-  sense_stage(m, d);   // spatial index and observations, only for agents that run a policy
-  policy_stage(m, d);  // one matrix product per layer per shared network
-  autonomy_stage(m, d);
-  safety_stage(m, d);
-  controller_stage(m, d);
-  motion_stage(m, d);
-  nonfinite_stage(m, d);
+  // spatial index and observations, only for agents that run a policy
+  timed(d, kStageSense, [&] { sense_stage(m, d); });
+  // one matrix product per layer per shared network
+  timed(d, kStagePolicy, [&] { policy_stage(m, d); });
+  timed(d, kStageAutonomy, [&] { autonomy_stage(m, d); });
+  timed(d, kStageSafety, [&] { safety_stage(m, d); });
+  timed(d, kStageControl, [&] { controller_stage(m, d); });
+  timed(d, kStageMotion, [&] {
+    motion_stage(m, d);
+    nonfinite_stage(m, d);
+  });
   d.time += m.dt;
   ++d.steps;
-  weapon_stage(m, d);
-  interaction_stage(m, d);
+  timed(d, kStageInteractions, [&] {
+    weapon_stage(m, d);
+    interaction_stage(m, d);
+  });
   d.done = end_stage(m, d);
 }
 

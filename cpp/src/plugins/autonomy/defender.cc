@@ -21,6 +21,7 @@
 #include <cmath>
 
 #include "engine/math.h"
+#include "engine/sensing.h"
 #include "swarm/data.h"
 #include "swarm/registry.h"
 
@@ -29,6 +30,8 @@ namespace {
 
 class Defender final : public Autonomy {
  public:
+  bool uses_neighbours() const override { return true; }
+
   explicit Defender(const Params& p)
       : station_radius_(p.get("station_radius")),
         station_altitude_(p.get("station_altitude")),
@@ -85,20 +88,13 @@ class Defender final : public Autonomy {
   }
 
  private:
-  // Closest live agent of another team within sqrt(range2), or -1. Brute force: defenders are few.
+  // Closest live agent of another team within sqrt(range2) (the lower row wins ties), or -1, from the
+  // sense stage's spatial index.
   static int nearest_enemy(const Model& m, const Data& d, int i, double range2) {
-    int best = -1;
-    double best2 = range2;
-    const int team = m.agent_team[i];
-    for (int j = 0; j < m.n_agent; ++j) {
-      if (!d.alive[j] || m.agent_team[j] == team) continue;
-      const double r2 = (d.pos.col(j) - d.pos.col(i)).squaredNorm();
-      if (r2 <= best2 && (best < 0 || r2 < best2)) {
-        best = j;
-        best2 = r2;
-      }
-    }
-    return best;
+    Neighbours best;
+    for (size_t t = 0; t < m.teams.size(); ++t)
+      if (static_cast<int>(t) != m.agent_team[i]) query_grid(d.grids[t], d.pos, d.pos.col(i), i, range2, 1, best);
+    return best.count ? best.idx[0] : -1;
   }
 
   // Away from the station: towards it (controllers that ignore cmd.target still get there). At the

@@ -26,6 +26,7 @@
 #include <fcl/narrowphase/collision.h>
 
 #include "engine/geometry.h"
+#include "engine/sweep.h"
 #include "engine/vehicle_mesh.h"
 #include "swarm/data.h"
 #include "swarm/engine.h"
@@ -71,8 +72,9 @@ class MidairFcl final : public Interaction {
       order[count++] = i;
       pad = std::max(pad, m.agent_radius[i]);
     }
-    auto lo = [&](int i) { return std::min(d.prev_pos(0, i), d.pos(0, i)); };
-    auto hi = [&](int i) { return std::max(d.prev_pos(0, i), d.pos(0, i)); };
+    const int ax = sweep_axis(m, d);
+    auto lo = [&](int i) { return std::min(d.prev_pos(ax, i), d.pos(ax, i)); };
+    auto hi = [&](int i) { return std::max(d.prev_pos(ax, i), d.pos(ax, i)); };
     std::sort(order.begin(), order.begin() + count, [&](int a, int b) { return lo(a) < lo(b) || (lo(a) == lo(b) && a < b); });
     for (int u = 0; u < count; ++u) {
       const int a = order[u];

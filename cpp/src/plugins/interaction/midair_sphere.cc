@@ -1,9 +1,10 @@
 // `midair_sphere`: two agents whose collision spheres meet during the step both die. Swept test
-// (closest approach of the linear paths), with a sort-and-sweep broadphase on x so the cost is
-// O(n log n) rather than O(n^2).
+// (closest approach of the linear paths), with a sort-and-sweep broadphase along the swarm's wider
+// horizontal axis so the cost is O(n log n) rather than O(n^2).
 #include <algorithm>
 
 #include "engine/geometry.h"
+#include "engine/sweep.h"
 #include "swarm/data.h"
 #include "swarm/engine.h"
 #include "swarm/registry.h"
@@ -22,8 +23,9 @@ class MidairSphere final : public Interaction {
     int count = 0;
     for (int i = 0; i < m.n_agent; ++i)
       if (d.alive[i]) order[count++] = i;
-    auto lo = [&](int i) { return std::min(d.prev_pos(0, i), d.pos(0, i)) - m.agent_radius[i]; };
-    auto hi = [&](int i) { return std::max(d.prev_pos(0, i), d.pos(0, i)) + m.agent_radius[i]; };
+    const int ax = sweep_axis(m, d);
+    auto lo = [&](int i) { return std::min(d.prev_pos(ax, i), d.pos(ax, i)) - m.agent_radius[i]; };
+    auto hi = [&](int i) { return std::max(d.prev_pos(ax, i), d.pos(ax, i)) + m.agent_radius[i]; };
     std::sort(order.begin(), order.begin() + count, [&](int a, int b) { return lo(a) < lo(b) || (lo(a) == lo(b) && a < b); });
     for (int u = 0; u < count; ++u) {
       const int a = order[u];

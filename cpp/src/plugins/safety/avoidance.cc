@@ -10,12 +10,11 @@
 // When it overrides it clears has_target, so target-seeking controllers (simple_quadrotor_lqr) follow
 // heading and altitude. Firing (cmd.fire) is never touched: SPEC §6 "firing decisions are not affected".
 //
-// Neighbour search: a sort-and-sweep on x over the live agents in data.scratch_index (sized by make_data;
-// midair_sphere re-sorts it later in the step), then a binary search per agent for the window
-// [x - avoid_distance, x + avoid_distance]. O(n log n) per group, no allocation.
+// Neighbour search: one k=1 query per agent on the sense stage's spatial index, O(1) at fixed density.
 #include <algorithm>
 #include <cmath>
 
+#include "engine/sensing.h"
 #include "swarm/data.h"
 #include "swarm/registry.h"
 
@@ -31,15 +30,9 @@ class Avoidance final : public Safety {
         avoid_distance_(p.get("avoid_distance")),
         min_altitude_(p.get("min_altitude")) {}
 
-  void filter(const Model& m, Data& d, int begin, int end) const override {
-    auto& order = d.scratch_index;
-    int count = 0;
-    for (int i = 0; i < m.n_agent; ++i)
-      if (d.alive[i]) order[count++] = i;
-    // Ties on x are broken by row so the order (and so the chosen neighbour among equals) is deterministic.
-    auto before = [&](int a, int b) { return d.pos(0, a) < d.pos(0, b) || (d.pos(0, a) == d.pos(0, b) && a < b); };
-    std::sort(order.begin(), order.begin() + count, before);
+  bool uses_neighbours() const override { return true; }
 
+  void filter(const Model& m, Data& d, int begin, int end) const override {
     for (int i = begin; i < end; ++i) {
       if (!d.alive[i]) continue;
       const Eigen::Vector3d p = d.pos.col(i);
@@ -49,7 +42,7 @@ class Avoidance final : public Safety {
         d.cmd.has_target[i] = 0;
         continue;
       }
-      const int j = nearest_neighbour(d, order, count, i);
+      const int j = nearest_neighbour(m, d, i);
       if (j < 0) continue;
       const Eigen::Vector3d away = p - d.pos.col(j);
       const double gap = away.norm();
@@ -64,24 +57,13 @@ class Avoidance final : public Safety {
   }
 
  private:
-  // Nearest live agent other than i within avoid_distance (3-D), or -1; the lower row wins ties.
-  int nearest_neighbour(const Data& d, const std::vector<int>& order, int count, int i) const {
-    const double x = d.pos(0, i), limit2 = avoid_distance_ * avoid_distance_;
-    const auto first = std::lower_bound(order.begin(), order.begin() + count, x - avoid_distance_,
-                                        [&](int a, double value) { return d.pos(0, a) < value; });
-    int best = -1;
-    double best2 = 0.0;
-    for (auto it = first; it != order.begin() + count && d.pos(0, *it) <= x + avoid_distance_; ++it) {
-      const int j = *it;
-      if (j == i) continue;
-      const double r2 = (d.pos.col(j) - d.pos.col(i)).squaredNorm();
-      if (r2 > limit2) continue;
-      if (best < 0 || r2 < best2 || (r2 == best2 && j < best)) {
-        best = j;
-        best2 = r2;
-      }
-    }
-    return best;
+  // Nearest live agent of any team other than i within avoid_distance (3-D), or -1; the lower row wins
+  // ties. The sense stage's spatial index holds this step's positions (safety runs before motion).
+  int nearest_neighbour(const Model& m, const Data& d, int i) const {
+    Neighbours best;
+    const double limit2 = avoid_distance_ * avoid_distance_;
+    for (const TeamGrid& grid : d.grids) query_grid(grid, d.pos, d.pos.col(i), i, limit2, 1, best);
+    return best.count ? best.idx[0] : -1;
   }
 
   double ground_altitude_, ground_horizon_, climb_altitude_, avoid_distance_, min_altitude_;

@@ -19,6 +19,7 @@
 #include <cmath>
 
 #include "engine/math.h"
+#include "engine/sensing.h"
 #include "engine/vehicle_mesh.h"
 #include "swarm/data.h"
 #include "swarm/engine.h"
@@ -73,25 +74,26 @@ class Gun final : public Weapon {
 
 
  private:
-  // Nearest live enemy within range and inside the nose cone; brute force over the agents (SPEC §8 does
-  // not need a spatial index at these numbers: shooters x agents, only for agents that fire).
+  bool uses_neighbours() const override { return true; }
+
+  // Nearest live enemy within range and inside the nose cone (the lower row wins ties), from the
+  // spatial index the engine rebuilt after motion: the cost per shooter is the enemies within range.
   int find_target(const Model& m, const Data& d, int i, double& best_distance) const {
     const Eigen::Vector3d p = d.pos.col(i);
     const Eigen::Vector3d nose = nose_direction(d.att(0, i), d.att(1, i), d.att(2, i));
     const int team = m.agent_team[i];
-    const double range2 = range_ * range_;
     int best = -1;
-    double best2 = range2;
-    for (int j = 0; j < m.n_agent; ++j) {
-      if (!d.alive[j] || m.agent_team[j] == team) continue;
-      const Eigen::Vector3d r = d.pos.col(j) - p;
-      const double r2 = r.squaredNorm();
-      if (r2 > best2 || r2 <= 0.0) continue;
-      if (r.dot(nose) < cos_half_angle_ * std::sqrt(r2)) continue;
-      if (r2 < best2 || best < 0) {
-        best = j;
-        best2 = r2;
-      }
+    double best2 = 0.0;
+    for (size_t t = 0; t < m.teams.size(); ++t) {
+      if (static_cast<int>(t) == team) continue;
+      for_each_within(d.grids[t], d.pos, p, range_, [&](int j, double r2) {
+        if (!d.alive[j] || r2 <= 0.0) return;  // killed earlier in this weapon stage, or coincident
+        if ((d.pos.col(j) - p).dot(nose) < cos_half_angle_ * std::sqrt(r2)) return;
+        if (best < 0 || r2 < best2 || (r2 == best2 && j < best)) {
+          best = j;
+          best2 = r2;
+        }
+      });
     }
     best_distance = std::sqrt(best2);
     return best;
