@@ -94,7 +94,7 @@ class ES(Optimizer):
         lr = self.lr_schedule(k)
         next_sigma = self.sigma_schedule(k + 1)
         shaped = centered_ranks(fitness)
-        grad = shaped @ population.noise_matrix() / (fitness.size * float(st.sigma))
+        grad = population.weighted_noise_sum(shaped) / (fitness.size * float(st.sigma))
         if self.weight_decay:
             grad = grad - self.weight_decay * st.mean
         if self.optimizer == "adam":

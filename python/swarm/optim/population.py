@@ -82,6 +82,26 @@ class Population:
             self._noise = self.signs[:, None] * rows[inverse]
         return self._noise
 
+    def weighted_noise_sum(self, weights: np.ndarray) -> np.ndarray:
+        """Σ_i weights_i · s_i · ε_i without building the (N, P) noise matrix.
+
+        At the paper's size (N 300, P 71,003) the matrix is 170 MB and writing it costs more than the rest
+        of the update; here each distinct seed's noise is generated once and added in, in ascending seed
+        order, so the result is deterministic.
+        """
+        weights = np.asarray(weights, dtype=np.float64)
+        if weights.shape != self.noise_seeds.shape:
+            raise ValueError(f"weights must have shape {self.noise_seeds.shape}, got {weights.shape}")
+        if self._noise is not None:
+            return weights @ self._noise
+        unique, inverse = np.unique(self.noise_seeds, return_inverse=True)
+        per_seed = np.bincount(inverse, weights=weights * self.signs, minlength=unique.size)
+        total = np.zeros(self.dim)
+        for seed, w in zip(unique, per_seed):
+            if w != 0.0:
+                total += w * make_noise(seed, self.dim)
+        return total
+
     def noise(self, i: int) -> np.ndarray:
         """Signed noise s_i · ε_i of member i."""
         if self._noise is not None:
