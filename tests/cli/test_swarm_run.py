@@ -82,3 +82,15 @@ def test_user_errors_exit_2_with_one_line(args, fragment):
 
 def test_argparse_errors_exit_2():
     assert swarm_run(SMALL, "--bogus").returncode == 2
+
+
+def test_render_shortcut_draws_the_episode(tmp_path):
+    from PIL import Image
+
+    gif = tmp_path / "run.gif"
+    out = swarm_run(SMALL, "-O", "run.duration=3", "--render", str(gif))
+    assert out.returncode == 0, out.stderr
+    with Image.open(gif) as image:
+        assert image.n_frames == 31  # the initial state and 30 steps
+    bad = swarm_run(SMALL, "-O", "run.duration=1", "--render", str(tmp_path / "run.avi"))
+    assert bad.returncode == 2 and "Traceback" not in bad.stderr and ".avi" in bad.stderr

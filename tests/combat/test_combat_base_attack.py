@@ -28,3 +28,17 @@ def test_untrained_policy_runs_every_mission():
     for path in sorted(MISSIONS.glob("*_small.xml")):
         result = swarm.Simulator(path).run(seed=2)
         assert result.steps > 0 and all(t.nonfinite == 0 for t in result.teams.values()), path
+
+
+def test_default_mission_flies_plausible_6dof_trajectories():
+    replay = swarm.Simulator(MISSIONS / "base_attack.xml").run(record=True).replay
+    blue = replay["team"] == "blue"
+    alive = replay["alive"][:, blue]
+    speed = np.linalg.norm(replay["vel"][:, blue], axis=2)[alive]
+    att = replay["att"][:, blue][alive]
+    assert set(replay["kind"][blue]) == {"fixed_wing_6dof"}
+    assert speed.min() > 15.0 and speed.max() < 60.0  # inside the flight envelope, no stall speed collapse
+    assert np.degrees(np.abs(att[:, 0])).max() < 60.0 and np.degrees(np.abs(att[:, 1])).max() < 35.0
+    # no teleporting: no live agent moves more than its top speed allows in one step
+    steps = np.linalg.norm(np.diff(replay["pos"], axis=0), axis=2)[replay["alive"][1:]]
+    assert steps.max() < 60.0 * 0.1

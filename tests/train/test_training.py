@@ -140,6 +140,22 @@ def test_errors_exit_2(tmp_path, args, fragment):
     assert fragment in done.stderr and "Traceback" not in done.stderr
 
 
+def test_training_can_start_from_a_policy_file(reference_run, tmp_path):
+    out, _ = reference_run
+    rows = Trainer(config(tmp_path / "run", init=str(out / "best.npz"), iterations=1, test_every=0),
+                   progress=False).run()
+    start = policy_files.load(out / "best.npz").params.astype(np.float64)
+    assert np.linalg.norm(start) == pytest.approx(rows[0]["param_norm"], rel=0.2)
+
+
+def test_a_policy_file_that_does_not_fit_is_refused(tmp_path):
+    wrong = tmp_path / "wrong.npz"
+    policy_files.save(wrong, np.zeros(policy_files.n_params((102, 8, 3)), np.float32), (102, 8, 3))
+    done = evolve(MISSION, "--init", str(wrong), "--iterations", "1", "--out", str(tmp_path / "run"), "--quiet")
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert "102-8-3" in done.stderr and "102-16-3" in done.stderr
+
+
 def test_folder_with_a_different_run_is_refused(reference_run):
     out, _ = reference_run
     done = evolve(MISSION, "--out", str(out), "--population", "8", "--iterations", "5", "--quiet")

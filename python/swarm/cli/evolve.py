@@ -8,7 +8,7 @@ import sys
 from swarm.cli.common import UserError, guarded
 
 _KEYS = ("algo", "iterations", "population", "sigma", "lr", "workers", "out", "seed", "episodes_per_sample",
-         "test_every", "test_episodes", "policy", "team")
+         "test_every", "test_episodes", "policy", "team", "init")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -29,6 +29,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--test-episodes", dest="test_episodes", type=int, help="episodes per test (default 10)")
     parser.add_argument("--policy", help="policy block to train (default: the mission's only one)")
     parser.add_argument("--team", help="team whose score is the fitness (default: the one running the policy)")
+    parser.add_argument("--init", metavar="POLICY.npz", help="start from this policy file (e.g. a best.npz)")
     parser.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
                         help="algorithm option, e.g. --option elite_frac=0.1 (repeatable)")
     parser.add_argument("--resume", action="store_true", help="continue the run in --out")

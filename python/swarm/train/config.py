@@ -32,6 +32,7 @@ class TrainConfig:
     test_episodes: int = 10
     policy: str = ""                # which policy block to train; default: the mission's only one
     team: str = ""                  # whose score is the fitness; default: the only team running the policy
+    init: str = ""                  # policy file to start from; default: the network's seeded initialisation
     overrides: tuple[str, ...] = ()
     options: dict = field(default_factory=dict)  # algorithm-specific options, e.g. {"elite_frac": 0.1}
 

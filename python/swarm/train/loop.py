@@ -106,7 +106,11 @@ class Trainer:
         self.sim = Simulator(self.mission)
         self.target = choose_target(self.sim, config)
         prepare_folder(self.folder, config, resume)
-        x0 = np.asarray(self.sim.initial_params(self.target.policy), dtype=np.float64)
+        if config.init:  # PolicyError, naming both shapes, when the file does not fit the mission
+            start = self.sim.resolve_policies({self.target.policy: config.init})[self.target.policy]
+        else:
+            start = self.sim.initial_params(self.target.policy)
+        x0 = np.asarray(start, dtype=np.float64)
         try:
             self.optimizer = make_optimizer(config.algo, x0, population=config.population, sigma=config.sigma,
                                             lr=config.lr, **config.options)
