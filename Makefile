@@ -9,12 +9,12 @@ BUILD_DEBS := libeigen3-dev libfcl-dev libccd-dev
 TEST_DEBS := chromium
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
-.PHONY: demo test install debs test-debs clean
+.PHONY: demo test install debs test-debs test-python clean
 
 demo: install
 	$(BIN)/swarm-run missions/base_attack.xml
 
-test: install test-debs
+test: install test-debs test-python
 	$(BIN)/python -m pytest -q
 
 # Installs the listed Debian packages that are not installed yet.
@@ -35,7 +35,11 @@ test-debs:
 $(BIN)/activate:
 	$(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install -q --upgrade pip
-	$(BIN)/pip install -q "scikit-build-core>=0.10" "pybind11>=2.12" ninja cmake pytest
+	$(BIN)/pip install -q "scikit-build-core>=0.10" "pybind11>=2.12" ninja cmake
+
+# The test extra: pytest, and pycma so the optional sep-CMA baseline is tested too.
+test-python: $(BIN)/activate
+	$(BIN)/pip install -q "pytest>=7" "cma>=3.3"
 
 install: debs $(BIN)/activate
 	$(BIN)/pip install -q --no-build-isolation -Cbuild-dir=build/release .

@@ -164,3 +164,15 @@ def test_folder_with_a_different_run_is_refused(reference_run):
                   "--test-every", "2", "--test-episodes", "2", "--iterations", "5", "--quiet")
     assert same.returncode == 2 and "pass --resume" in same.stderr
     assert evolve(MISSION, "--out", str(out.parent / "none"), "--resume", "--quiet").returncode == 2
+
+
+def test_sep_cma_trains_but_cannot_resume(tmp_path):
+    pytest.importorskip("cma")
+    out = tmp_path / "cma"
+    rows = Trainer(config(out, algo="sep_cma", iterations=2, test_every=0), progress=False).run()
+    assert len(rows) == 2 and np.isfinite(rows[-1]["train_median"])
+    assert len({r["train_median"] for r in rows}) >= 1 and rows[-1]["update_norm"] > 0
+    done = evolve(MISSION, "--algo", "sep_cma", "--out", str(out), "--population", "6", "--sigma", "0.1", "--lr",
+                  "0.05", "--seed", "3", "--test-every", "0", "--test-episodes", "2", "--iterations", "3",
+                  "--workers", "2", "--resume", "--quiet")
+    assert done.returncode == 2 and "cannot be resumed" in done.stderr, done.stderr

@@ -99,14 +99,18 @@ class LocalPool:
         if len(seeds) != len(population):
             raise ValueError(f"{len(seeds)} seed lists for {len(population)} samples")
         version = self.publish(population.center, population.sigma)
-        jobs = [(version, i, int(population.noise_seeds[i]), float(population.signs[i]), list(seeds[i]))
-                for i in range(len(population))]
+        if population.seeded:
+            jobs = [(version, i, int(population.noise_seeds[i]), float(population.signs[i]), list(seeds[i]), None)
+                    for i in range(len(population))]
+        else:  # sampled by a third-party library (sep-CMA): the members themselves have to travel
+            jobs = [(version, i, 0, 0.0, list(seeds[i]), population.explicit_members[i])
+                    for i in range(len(population))]
         return self._run(jobs)
 
     def evaluate_params(self, params: np.ndarray, seeds: list[int]) -> SampleResult:
         """Scores one parameter vector (σ = 0: e.g. the mean policy for a test evaluation)."""
         version = self.publish(params, 0.0)
-        return self._run([(version, 0, 0, 0.0, list(seeds))])[0]
+        return self._run([(version, 0, 0, 0.0, list(seeds), None)])[0]
 
     def _run(self, jobs: list[tuple]) -> list[SampleResult]:
         results: dict[int, SampleResult] = {}

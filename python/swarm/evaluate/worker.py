@@ -42,9 +42,12 @@ def _parameters(version: int) -> tuple[np.ndarray, np.ndarray]:
 def run_job(job: tuple):
     from swarm.evaluate.local import SampleResult
 
-    version, index, noise_seed, sign, seeds = job
+    version, index, noise_seed, sign, seeds, explicit = job
     center, sigma = _parameters(version)
-    params = center if sign == 0.0 else make_member(center, sigma, noise_seed, sign)
+    if explicit is not None:
+        params = np.asarray(explicit, dtype=np.float64)
+    else:
+        params = center if sign == 0.0 else make_member(center, sigma, noise_seed, sign)
     scores: dict[str, list[float]] = {}
     stats = []
     started = time.perf_counter()

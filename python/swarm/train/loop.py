@@ -127,13 +127,19 @@ class Trainer:
 
     # -- state ----------------------------------------------------------------------------------------
     def _save_state(self) -> None:
-        arrays = {f"opt/{k}": np.asarray(v) for k, v in self.optimizer.state_dict().items()}
+        try:
+            arrays = {f"opt/{k}": np.asarray(v) for k, v in self.optimizer.state_dict().items()}
+        except NotImplementedError:  # sep-CMA: pycma's state is not arrays; the run cannot be resumed
+            arrays = {}
         arrays.update(iteration=np.int64(self.iteration), episodes=np.int64(self.episodes),
                       wall_time=np.float64(self.wall_time), best_score=np.float64(self.best_score))
         rf.save_checkpoint(self.folder, arrays)
 
     def _load_state(self) -> None:
         state = rf.load_checkpoint(self.folder)
+        if not any(key.startswith("opt/") for key in state):
+            raise TrainError(f"{self.folder}: the {self.config.algo} optimizer's state cannot be checkpointed, "
+                             f"so this run cannot be resumed")
         self.optimizer.load_state_dict({k[4:]: v for k, v in state.items() if k.startswith("opt/")})
         self.iteration = int(state["iteration"])
         self.episodes = int(state["episodes"])
