@@ -176,3 +176,22 @@ def test_sep_cma_trains_but_cannot_resume(tmp_path):
                   "0.05", "--seed", "3", "--test-every", "0", "--test-episodes", "2", "--iterations", "3",
                   "--workers", "2", "--resume", "--quiet")
     assert done.returncode == 2 and "cannot be resumed" in done.stderr, done.stderr
+
+
+def test_config_file_supplies_the_settings(tmp_path):
+    import yaml
+
+    path = tmp_path / "train.yaml"
+    path.write_text(yaml.safe_dump({"mission": MISSION, "out": str(tmp_path / "run"), "iterations": 1,
+                                    "population": 4, "sigma": 0.1, "test_every": 0}))
+    done = evolve("--config", str(path), "--quiet")
+    assert done.returncode == 0, done.stderr
+    assert json.loads((tmp_path / "run" / "config.json").read_text())["population"] == 4
+    path.write_text("iterations: [1\n")
+    bad = evolve("--config", str(path), "--quiet")
+    assert bad.returncode == 2 and "malformed YAML" in bad.stderr and "Traceback" not in bad.stderr
+    path.write_text(yaml.safe_dump({"mission": MISSION, "out": str(tmp_path / "r2"), "populaton": 4}))
+    typo = evolve("--config", str(path), "--quiet")
+    assert typo.returncode == 2 and "(did you mean 'population'?)" in typo.stderr
+    missing = evolve("--config", str(tmp_path / "nope.yaml"), "--quiet")
+    assert missing.returncode == 2 and "cannot read the config file" in missing.stderr

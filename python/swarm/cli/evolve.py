@@ -59,7 +59,10 @@ def train_main(argv: list[str]) -> int:
         from swarm.train import ConfigError, TrainError, Trainer
         from swarm.train.config import from_mapping, read_yaml
 
-        values = read_yaml(args.config) if args.config else {}
+        try:
+            values = read_yaml(args.config) if args.config else {}
+        except ConfigError as error:
+            raise UserError(str(error)) from None
         if args.mission:
             values["mission"] = args.mission
         for key in _KEYS:
