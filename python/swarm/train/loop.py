@@ -131,12 +131,17 @@ class Trainer:
             arrays = {f"opt/{k}": np.asarray(v) for k, v in self.optimizer.state_dict().items()}
         except NotImplementedError:  # sep-CMA: pycma's state is not arrays; the run cannot be resumed
             arrays = {}
-        arrays.update(iteration=np.int64(self.iteration), episodes=np.int64(self.episodes),
+        # The RNG state of a run is its seed and iteration counter: every noise and episode seed is drawn
+        # from SeedSequence(run seed, iteration, sample), so nothing else needs saving.
+        arrays.update(run_seed=np.uint64(self.config.seed), iteration=np.int64(self.iteration),
+                      episodes=np.int64(self.episodes),
                       wall_time=np.float64(self.wall_time), best_score=np.float64(self.best_score))
         rf.save_checkpoint(self.folder, arrays)
 
     def _load_state(self) -> None:
         state = rf.load_checkpoint(self.folder)
+        if int(state["run_seed"]) != self.config.seed:
+            raise TrainError(f"{self.folder}: checkpoint has run seed {int(state['run_seed'])}, config {self.config.seed}")
         if not any(key.startswith("opt/") for key in state):
             raise TrainError(f"{self.folder}: the {self.config.algo} optimizer's state cannot be checkpointed, "
                              f"so this run cannot be resumed")
