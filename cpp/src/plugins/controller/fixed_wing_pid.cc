@@ -13,7 +13,6 @@
 
 #include "engine/math.h"
 #include "engine/pid.h"
-#include "plugins/controller/pid_rate.h"
 #include "plugins/motion/fixed_wing_6dof.h"
 #include "plugins/motion/rigid_body.h"
 #include "swarm/data.h"

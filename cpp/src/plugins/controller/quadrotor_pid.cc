@@ -12,7 +12,6 @@
 
 #include "engine/math.h"
 #include "engine/pid.h"
-#include "plugins/controller/pid_rate.h"
 #include "plugins/motion/quadrotor.h"
 #include "plugins/motion/rigid_body.h"
 #include "swarm/data.h"

@@ -9,23 +9,12 @@
 namespace swarm {
 namespace {
 
-PidGains gains(const Params& p, const std::string& loop, double limit, bool angle) {
-  PidGains g;
-  g.kp = p.get(loop + "_kp");
-  g.ki = p.get(loop + "_ki");
-  g.kd = p.get(loop + "_kd");
-  g.band = angle ? deg2rad(p.get(loop + "_band")) : p.get(loop + "_band");
-  g.limit = limit;
-  g.angle = angle;
-  return g;
-}
-
 class SimpleAircraftPid final : public Controller {
  public:
   explicit SimpleAircraftPid(const Params& p)
-      : heading_(gains(p, "heading", deg2rad(p.get("max_roll_deg")), true)),
-        altitude_(gains(p, "altitude", deg2rad(p.get("max_pitch_deg")), false)),
-        speed_(gains(p, "speed", p.get("max_thrust"), false)) {}
+      : heading_(loop_gains(p, "heading", deg2rad(p.get("max_roll_deg")), true)),
+        altitude_(loop_gains(p, "altitude", deg2rad(p.get("max_pitch_deg")), false)),
+        speed_(loop_gains(p, "speed", p.get("max_thrust"), false)) {}
 
   int state_size() const override { return 3 * kPidStateSize; }
 
@@ -62,7 +51,7 @@ PluginInfo simple_aircraft_pid_info() {
               float_param("heading_kp", 0.2, "", 0.0, 1e3, "heading error -> desired roll"),
               float_param("heading_ki", 0.01, "", 0.0, 1e3, ""),
               float_param("heading_kd", 0.001, "", 0.0, 1e3, ""),
-              float_param("heading_band", 9.0, "deg", 0.0, 360.0, "integrator active within this error"),
+              float_param("heading_band_deg", 9.0, "deg", 0.0, 360.0, "integrator active within this error"),
               float_param("altitude_kp", 0.0025, "", 0.0, 1e3, "altitude error -> desired pitch"),
               float_param("altitude_ki", 0.0001, "", 0.0, 1e3, ""),
               float_param("altitude_kd", 0.0002, "", 0.0, 1e3, ""),
