@@ -34,9 +34,8 @@ class QuadrotorPid final : public Controller {
         yaw_(loop_gains(p, "yaw", 1e300, true)),
         pos_kp_(p.get("pos_kp")), alt_kp_(p.get("alt_kp")), max_speed_(p.get("max_speed")),
         max_climb_(p.get("max_climb")), max_tilt_(deg2rad(p.get("max_tilt_deg"))),
-        max_yaw_accel_(p.get("max_yaw_accel")), brake_accel_(p.get("brake_accel")), yaw_radius_(p.get("yaw_radius")), mass_(p.get("mass")),
-        inertia_(p.get("Ixx"), p.get("Iyy"), p.get("Izz")), arm_(p.get("arm")), c_t_(p.get("c_T")),
-        c_q_(p.get("c_Q")), c_d_(p.get("c_D")), min_rotor_(p.get("min_rotor")), max_rotor_(p.get("max_rotor")) {}
+        max_yaw_accel_(p.get("max_yaw_accel")), brake_accel_(p.get("brake_accel")), yaw_radius_(p.get("yaw_radius")),
+        frame_(p) {}
 
   int state_size() const override { return kLoops * kPidStateSize; }
 
@@ -79,8 +78,8 @@ class QuadrotorPid final : public Controller {
       const Vec3 accel(pid_step(vel_xy_, loop(kVelX), v_des.x(), vel.x(), dt),
                        pid_step(vel_xy_, loop(kVelY), v_des.y(), vel.y(), dt),
                        pid_step(vel_z_, loop(kVelZ), v_des.z(), vel.z(), dt));
-      Vec3 force = mass_ * (accel + Vec3(0.0, 0.0, kGravity)) + 0.5 * c_d_ * vel.norm() * vel;
-      force.z() = std::max(force.z(), 0.2 * mass_ * kGravity);  // never ask to fly inverted
+      Vec3 force = frame_.mass * (accel + Vec3(0.0, 0.0, kGravity)) + 0.5 * frame_.c_d * vel.norm() * vel;
+      force.z() = std::max(force.z(), 0.2 * frame_.mass * kGravity);  // never ask to fly inverted
       const double f_xy = force.head<2>().norm(), f_xy_max = force.z() * std::tan(max_tilt_);
       if (f_xy > f_xy_max) force.head<2>() *= f_xy_max / f_xy;
 
@@ -104,7 +103,7 @@ class QuadrotorPid final : public Controller {
                            pid_step_rate(att_, loop(kPitch), euler_des(1), euler(1), rate(1), dt),
                            clamp(pid_step_rate(yaw_, loop(kYaw), euler_des(2), euler(2), rate(2), dt),
                                  -max_yaw_accel_, max_yaw_accel_));
-      const Vec3 torque = inertia_.cwiseProduct(ang_accel) + rate.cross(inertia_.cwiseProduct(rate));
+      const Vec3 torque = frame_.inertia.cwiseProduct(ang_accel) + rate.cross(frame_.inertia.cwiseProduct(rate));
       mix(d, i, thrust, torque);
     }
   }
@@ -113,19 +112,18 @@ class QuadrotorPid final : public Controller {
   // Inverts T = c_T sum w^2, L = l c_T (w_l^2 - w_r^2), M = l c_T (w_f^2 - w_b^2),
   // N = c_Q (w_r^2 + w_l^2 - w_f^2 - w_b^2) for the squared rotor speeds, then clamps each rotor.
   void mix(Data& d, int i, double thrust, const Vec3& torque) const {
-    const double t = thrust / (4.0 * c_t_);
-    const double l = torque.x() / (2.0 * arm_ * c_t_);
-    const double m = torque.y() / (2.0 * arm_ * c_t_);
-    const double n = c_q_ > 0 ? torque.z() / (4.0 * c_q_) : 0.0;
+    const double t = thrust / (4.0 * frame_.c_t);
+    const double l = torque.x() / (2.0 * frame_.arm * frame_.c_t);
+    const double m = torque.y() / (2.0 * frame_.arm * frame_.c_t);
+    const double n = frame_.c_q > 0 ? torque.z() / (4.0 * frame_.c_q) : 0.0;
     const double w2[kControlSize] = {t + m - n, t - l + n, t - m - n, t + l + n};  // front, right, back, left
-    const double lo = min_rotor_ * min_rotor_, hi = max_rotor_ * max_rotor_;
+    const double lo = frame_.min_rotor * frame_.min_rotor, hi = frame_.max_rotor * frame_.max_rotor;
     for (int k = 0; k < kControlSize; ++k) d.controls(k, i) = std::sqrt(clamp(w2[k], lo, hi));
   }
 
   PidGains vel_xy_, vel_z_, att_, yaw_;
-  double pos_kp_, alt_kp_, max_speed_, max_climb_, max_tilt_, max_yaw_accel_, brake_accel_, yaw_radius_, mass_;
-  Vec3 inertia_;
-  double arm_, c_t_, c_q_, c_d_, min_rotor_, max_rotor_;
+  double pos_kp_, alt_kp_, max_speed_, max_climb_, max_tilt_, max_yaw_accel_, brake_accel_, yaw_radius_;
+  Airframe frame_;  // must equal the motion model's: the mixer inverts its rotor model
 };
 
 ParamTable quadrotor_pid_params() {
@@ -144,19 +142,7 @@ ParamTable quadrotor_pid_params() {
   add_loop_params(t, "vel_z", 3.0, 1.0, 0.0, 5.0, false, "vertical velocity error -> acceleration");
   add_loop_params(t, "att", 12.0, 0.0, 5.0, 180.0, true, "roll/pitch error -> angular acceleration");
   add_loop_params(t, "yaw", 4.0, 0.0, 3.0, 180.0, true, "yaw error -> angular acceleration");
-  ParamTable physical = {
-      float_param("mass", kMass, "kg", 1e-3, 1e4, "as the motion model's"),
-      float_param("Ixx", kIxx, "kg m^2", 1e-6, 1e4, "as the motion model's"),
-      float_param("Iyy", kIyy, "kg m^2", 1e-6, 1e4, "as the motion model's"),
-      float_param("Izz", kIzz, "kg m^2", 1e-6, 1e4, "as the motion model's"),
-      float_param("arm", kArm, "m", 1e-3, 10.0, "as the motion model's"),
-      float_param("c_T", kThrustCoeff, "N s^2", 1e-12, 1.0, "as the motion model's"),
-      float_param("c_Q", kTorqueCoeff, "N m s^2", 0.0, 1.0, "as the motion model's"),
-      float_param("c_D", kDragCoeff, "N s^2/m^2", 0.0, 100.0, "drag feedforward; as the motion model's"),
-      float_param("min_rotor", kMinRotor, "rad/s", 0.0, 1e5, "as the motion model's"),
-      float_param("max_rotor", kMaxRotor, "rad/s", 0.0, 1e5, "as the motion model's"),
-  };
-  t.insert(t.end(), physical.begin(), physical.end());
+  add_airframe_params(t, "; as the motion model's");
   return t;
 }
 

@@ -25,9 +25,7 @@ using Vec3 = Eigen::Vector3d;
 class Quadrotor final : public MotionModel {
  public:
   explicit Quadrotor(const Params& p)
-      : mass_(p.get("mass")), inertia_(p.get("Ixx"), p.get("Iyy"), p.get("Izz")), arm_(p.get("arm")),
-        c_t_(p.get("c_T")), c_q_(p.get("c_Q")), c_d_(p.get("c_D")), min_rotor_(p.get("min_rotor")),
-        max_rotor_(p.get("max_rotor")), substeps_(p.get_int("substeps")), radius_(p.get("radius")),
+      : frame_(p), substeps_(p.get_int("substeps")), radius_(p.get("radius")),
         disturbance_(p) {}
 
   int state_size() const override { return kStateSize; }
@@ -54,13 +52,13 @@ class Quadrotor final : public MotionModel {
       Rng& rng = d.agent_rng[i];
       Eigen::Vector4d thrust;  // per rotor, N
       for (int k = 0; k < kControlSize; ++k) {
-        const double w = disturbance_.actuate(rng, d.controls(k, i), min_rotor_, max_rotor_);
-        thrust(k) = c_t_ * w * w;
+        const double w = disturbance_.actuate(rng, d.controls(k, i), frame_.min_rotor, frame_.max_rotor);
+        thrust(k) = frame_.c_t * w * w;
       }
       // Body forces and torques are constant over the step: the rotors are held.
       const double total = thrust.sum();
-      const Vec3 torque(arm_ * (thrust(kLeft) - thrust(kRight)), arm_ * (thrust(kFront) - thrust(kBack)),
-                        (c_q_ / c_t_) * (thrust(kRight) + thrust(kLeft) - thrust(kFront) - thrust(kBack)));
+      const Vec3 torque(frame_.arm * (thrust(kLeft) - thrust(kRight)), frame_.arm * (thrust(kFront) - thrust(kBack)),
+                        (frame_.c_q / frame_.c_t) * (thrust(kRight) + thrust(kLeft) - thrust(kFront) - thrust(kBack)));
       auto col = d.motion_state.col(i);
       const Vec3 wind = col.segment<3>(kWind);
       State x = col.head<kIntegrated>();
@@ -82,12 +80,12 @@ class Quadrotor final : public MotionModel {
     const Vec3 w = s.segment<3>(kRate);
     const Eigen::Matrix3d rot = quat_to_dcm(e);
     const Vec3 v_air = v - wind_ned;
-    const Vec3 drag = -0.5 * c_d_ * v_air.norm() * v_air;
+    const Vec3 drag = -0.5 * frame_.c_d * v_air.norm() * v_air;
     State ds;
     ds.segment<3>(kPos) = v;
-    ds.segment<3>(kVel) = Vec3(0.0, 0.0, kGravity) + (rot.col(2) * (-total_thrust) + drag) / mass_;
+    ds.segment<3>(kVel) = Vec3(0.0, 0.0, kGravity) + (rot.col(2) * (-total_thrust) + drag) / frame_.mass;
     ds.segment<4>(kQuat) = quat_rate(e, w);
-    ds.segment<3>(kRate) = (torque - w.cross(inertia_.cwiseProduct(w))).cwiseQuotient(inertia_);
+    ds.segment<3>(kRate) = (torque - w.cross(frame_.inertia.cwiseProduct(w))).cwiseQuotient(frame_.inertia);
     return ds;
   }
 
@@ -98,29 +96,17 @@ class Quadrotor final : public MotionModel {
     d.att.col(i) = euler_ned_to_att(quat_to_euler(s.segment<4>(kQuat)));
   }
 
-  double mass_;
-  Vec3 inertia_;
-  double arm_, c_t_, c_q_, c_d_, min_rotor_, max_rotor_;
+  Airframe frame_;
   int substeps_;
   double radius_;
   Disturbance disturbance_;
 };
 
 ParamTable quadrotor_params() {
-  ParamTable t = {
-      float_param("mass", kMass, "kg", 1e-3, 1e4, "mass (SCRIMMAGE Multirotor)"),
-      float_param("Ixx", kIxx, "kg m^2", 1e-6, 1e4, "roll moment of inertia"),
-      float_param("Iyy", kIyy, "kg m^2", 1e-6, 1e4, "pitch moment of inertia"),
-      float_param("Izz", kIzz, "kg m^2", 1e-6, 1e4, "yaw moment of inertia"),
-      float_param("arm", kArm, "m", 1e-3, 10.0, "rotor arm length"),
-      float_param("c_T", kThrustCoeff, "N s^2", 1e-12, 1.0, "rotor thrust T = c_T w^2"),
-      float_param("c_Q", kTorqueCoeff, "N m s^2", 0.0, 1.0, "rotor reaction torque c_Q w^2"),
-      float_param("c_D", kDragCoeff, "N s^2/m^2", 0.0, 100.0, "drag force -1/2 c_D |v| v (air-relative)"),
-      float_param("min_rotor", kMinRotor, "rad/s", 0.0, 1e5, "rotor speed floor"),
-      float_param("max_rotor", kMaxRotor, "rad/s", 0.0, 1e5, "rotor speed ceiling"),
-      int_param("substeps", 5, 1, 1000, "RK4 substeps per engine step"),
-      float_param("radius", 0.5, "m", 0.01, 100.0, "collision sphere radius"),
-  };
+  ParamTable t;
+  add_airframe_params(t, "");
+  t.push_back(int_param("substeps", 5, 1, 1000, "RK4 substeps per engine step"));
+  t.push_back(float_param("radius", 0.5, "m", 0.01, 100.0, "collision sphere radius"));
   add_disturbance_params(t);
   return t;
 }
