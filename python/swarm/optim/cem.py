@@ -75,7 +75,8 @@ class CEM(Optimizer):
         st = self.state
         # Stable sort on −f: equal fitness keeps index order, so the elite set is deterministic.
         elite = np.argsort(-fitness, kind="stable")[: self.n_elite]
-        members = population.members()[elite]
+        # Only the elites are rebuilt: the whole (N, P) population is 170 MB at the paper's size.
+        members = np.stack([population.member(i) for i in elite])
         s = self.lr_schedule(k)
         extra = self.extra_std_schedule(k)
         st.mean = (1.0 - s) * st.mean + s * members.mean(axis=0)
