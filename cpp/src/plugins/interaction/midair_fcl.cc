@@ -64,31 +64,12 @@ class MidairFcl final : public Interaction {
   }
 
   void apply(const Model& m, Data& d) const override {
-    auto& order = d.scratch_index;
-    int count = 0;
     double pad = max_mesh_radius_;  // widest bounding radius of any live agent, for the sweep window
-    for (int i = 0; i < m.n_agent; ++i) {
-      if (!d.alive[i]) continue;
-      order[count++] = i;
-      pad = std::max(pad, m.agent_radius[i]);
-    }
-    const int ax = sweep_axis(m, d);
-    auto lo = [&](int i) { return std::min(d.prev_pos(ax, i), d.pos(ax, i)); };
-    auto hi = [&](int i) { return std::max(d.prev_pos(ax, i), d.pos(ax, i)); };
-    std::sort(order.begin(), order.begin() + count, [&](int a, int b) { return lo(a) < lo(b) || (lo(a) == lo(b) && a < b); });
-    for (int u = 0; u < count; ++u) {
-      const int a = order[u];
-      if (!d.alive[a]) continue;
-      for (int v = u + 1; v < count && lo(order[v]) <= hi(a) + 2.0 * pad; ++v) {
-        const int b = order[v];
-        if (!d.alive[b]) continue;
-        if (!same_team_ && m.agent_team[a] == m.agent_team[b]) continue;
-        if (collide_pair(m, d, a, b)) {
-          record_midair_collision(m, d, std::min(a, b), std::max(a, b));
-          break;  // a is gone
-        }
-      }
-    }
+    for (int i = 0; i < m.n_agent; ++i)
+      if (d.alive[i]) pad = std::max(pad, m.agent_radius[i]);
+    auto lo = [&](int i, int ax) { return std::min(d.prev_pos(ax, i), d.pos(ax, i)); };
+    auto hi = [&](int i, int ax) { return std::max(d.prev_pos(ax, i), d.pos(ax, i)) + 2.0 * pad; };
+    sweep_midair(m, d, same_team_, lo, hi, [&](int a, int b) { return collide_pair(m, d, a, b); });
   }
 
  private:

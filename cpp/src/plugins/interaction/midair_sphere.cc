@@ -17,30 +17,13 @@ class MidairSphere final : public Interaction {
   explicit MidairSphere(const Params& p) : same_team_(p.get_bool("same_team")) {}
 
   void apply(const Model& m, Data& d) const override {
-    // Each live agent's x-extent over the step, padded by its radius; the scratch buffer is sized by
-    // make_data, and std::sort works in place, so nothing is allocated here.
-    auto& order = d.scratch_index;
-    int count = 0;
-    for (int i = 0; i < m.n_agent; ++i)
-      if (d.alive[i]) order[count++] = i;
-    const int ax = sweep_axis(m, d);
-    auto lo = [&](int i) { return std::min(d.prev_pos(ax, i), d.pos(ax, i)) - m.agent_radius[i]; };
-    auto hi = [&](int i) { return std::max(d.prev_pos(ax, i), d.pos(ax, i)) + m.agent_radius[i]; };
-    std::sort(order.begin(), order.begin() + count, [&](int a, int b) { return lo(a) < lo(b) || (lo(a) == lo(b) && a < b); });
-    for (int u = 0; u < count; ++u) {
-      const int a = order[u];
-      if (!d.alive[a]) continue;
-      for (int v = u + 1; v < count && lo(order[v]) <= hi(a); ++v) {
-        const int b = order[v];
-        if (!d.alive[b]) continue;
-        if (!same_team_ && m.agent_team[a] == m.agent_team[b]) continue;
-        const double gap = closest_approach(d.prev_pos.col(a), d.pos.col(a), d.prev_pos.col(b), d.pos.col(b));
-        if (gap <= m.agent_radius[a] + m.agent_radius[b]) {
-          record_midair_collision(m, d, std::min(a, b), std::max(a, b));
-          break;  // a is gone
-        }
-      }
-    }
+    // Each live agent's extent along the sweep axis over the step, padded by its radius.
+    auto lo = [&](int i, int ax) { return std::min(d.prev_pos(ax, i), d.pos(ax, i)) - m.agent_radius[i]; };
+    auto hi = [&](int i, int ax) { return std::max(d.prev_pos(ax, i), d.pos(ax, i)) + m.agent_radius[i]; };
+    sweep_midair(m, d, same_team_, lo, hi, [&](int a, int b) {
+      const double gap = closest_approach(d.prev_pos.col(a), d.pos.col(a), d.prev_pos.col(b), d.pos.col(b));
+      return gap <= m.agent_radius[a] + m.agent_radius[b];
+    });
   }
 
  private:
