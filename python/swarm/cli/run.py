@@ -56,12 +56,11 @@ def main(argv: list[str] | None = None) -> int:
         sim = Simulator(args.mission, args.overrides)
         from swarm.policy import PolicyError
 
-        policies = policy_args(args.policies)
-        try:
-            policies = sim.resolve_policies(policies)  # a file that does not fit the mission: exit 2
+        try:  # run() loads and checks the files: a missing, damaged or misfitting one exits 2
+            result = sim.run(seed=args.seed, policies=policy_args(args.policies),
+                             record=bool(args.record or args.render))
         except PolicyError as error:
             raise UserError(str(error)) from None
-        result = sim.run(seed=args.seed, policies=policies, record=bool(args.record or args.render))
         if args.record:
             result.save_replay(args.record)
         if args.render:
@@ -76,9 +75,7 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def policy_args(items: list[str]) -> dict:
-    """`--policy TEAM=path` values as {team: Policy}; a bad option or file is a UserError."""
-    from swarm import policy
-
+    """`--policy TEAM=path` values as {team: path}; a malformed option is a UserError."""
     out = {}
     for item in items:
         team, sep, path = item.partition("=")
@@ -86,10 +83,7 @@ def policy_args(items: list[str]) -> dict:
             raise UserError(f"--policy needs TEAM=POLICY.npz, got '{item}'")
         if team in out:
             raise UserError(f"--policy given twice for '{team}'")
-        try:
-            out[team] = policy.load(path)
-        except policy.PolicyError as error:
-            raise UserError(str(error)) from None
+        out[team] = path
     return out
 
 
