@@ -14,7 +14,9 @@ option(SWARM_PORTABLE "Build portable binaries (no -march=native)" OFF)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3)
   if(NOT SWARM_PORTABLE)
-    add_compile_options(-march=native)
+    # GCC vectorizes loops 256 bits wide on AVX-512 machines unless told otherwise; the motion models'
+    # packs of 8 doubles (cpp/src/plugins/motion/lanes.h) then take two instructions per operation.
+    add_compile_options(-march=native -mprefer-vector-width=512)
   endif()
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)

@@ -55,9 +55,16 @@ class Rng {
 
   // Standard normal by Box-Muller; one draw per call keeps the stream position easy to reason about.
   double normal() {
-    const double u1 = 1.0 - uniform();  // in (0, 1], so the log is finite
-    const double u2 = uniform();
+    double u1, u2;
+    normal_uniforms(u1, u2);
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+  }
+
+  // The two uniforms one normal() consumes, in its order: u1 in (0, 1] (so its log is finite), then u2.
+  // The motion models' packed actuator noise draws these and does the transform on SIMD lanes.
+  void normal_uniforms(double& u1, double& u2) {
+    u1 = 1.0 - uniform();
+    u2 = uniform();
   }
 
  private:

@@ -11,8 +11,9 @@ constexpr double kGravity = 9.81;  // m/s^2 (SPEC §0)
 
 inline double deg2rad(double deg) { return deg * kPi / 180.0; }
 
-// Wraps an angle to [-pi, pi).
+// Wraps an angle to [-pi, pi); one already there is returned as is (the common case, and fmod is slow).
 inline double wrap_angle(double a) {
+  if (a >= -kPi && a < kPi) return a;
   a = std::fmod(a + kPi, 2.0 * kPi);
   if (a < 0) a += 2.0 * kPi;
   return a - kPi;

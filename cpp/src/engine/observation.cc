@@ -21,15 +21,19 @@ struct HeadingFrame {
   }
 };
 
-void put3(float* out, const Eigen::Vector3d& v, double scale) {
-  for (int k = 0; k < 3; ++k) out[k] = static_cast<float>(v[k] / scale);
+// Observations are scaled by multiplying with the scale's reciprocal (a compile-time constant): ~100
+// divisions per agent and step were a tenth of the sense stage.
+constexpr double kInvPi = 1.0 / kPi;
+
+void put3(float* out, const Eigen::Vector3d& v, double inv_scale) {
+  for (int k = 0; k < 3; ++k) out[k] = static_cast<float>(v[k] * inv_scale);
 }
 
 // A base slot: relative position and distance, both / D.
 void put_base(float* out, const HeadingFrame& frame, const Eigen::Vector3d& base, const Eigen::Vector3d& p) {
   const Eigen::Vector3d rel = base - p;
-  put3(out, frame(rel), kObsBaseScale);
-  out[3] = static_cast<float>(rel.norm() / kObsBaseScale);
+  put3(out, frame(rel), 1.0 / kObsBaseScale);
+  out[3] = static_cast<float>(rel.norm() * (1.0 / kObsBaseScale));
 }
 
 }  // namespace
@@ -59,11 +63,11 @@ void observe(const Model& m, const Data& d, int row, float* out) {
 
   // 0-8: own state. Position is absolute (world frame) so the policy knows where the ground and the
   // arena are; velocity is in the heading frame (forward speed, sideslip, climb rate).
-  put3(out, p, kObsPosScale);
-  out[3] = static_cast<float>(d.att(0, row) / kPi);
-  out[4] = static_cast<float>(d.att(1, row) / kPi);
-  out[5] = static_cast<float>(wrap_angle(yaw) / kPi);
-  put3(out + 6, frame(v), kObsVelScale);
+  put3(out, p, 1.0 / kObsPosScale);
+  out[3] = static_cast<float>(d.att(0, row) * kInvPi);
+  out[4] = static_cast<float>(d.att(1, row) * kInvPi);
+  out[5] = static_cast<float>(wrap_angle(yaw) * kInvPi);
+  put3(out + 6, frame(v), 1.0 / kObsVelScale);
 
   // 9-16: home base, then the nearest enemy base (zeros with a single team).
   put_base(out + 9, frame, m.teams[team].base, p);
@@ -87,12 +91,12 @@ void observe(const Model& m, const Data& d, int row, float* out) {
       continue;
     }
     const int j = allies.idx[s];
-    put3(slot, frame(d.pos.col(j) - p), kObsPosScale);
-    slot[3] = static_cast<float>(std::sqrt(allies.d2[s]) / kObsPosScale);
-    slot[4] = static_cast<float>(d.att(0, j) / kPi);
-    slot[5] = static_cast<float>(d.att(1, j) / kPi);
-    slot[6] = static_cast<float>(wrap_angle(d.att(2, j) - yaw) / kPi);
-    put3(slot + 7, frame(d.vel.col(j)), kObsVelScale);
+    put3(slot, frame(d.pos.col(j) - p), 1.0 / kObsPosScale);
+    slot[3] = static_cast<float>(std::sqrt(allies.d2[s]) * (1.0 / kObsPosScale));
+    slot[4] = static_cast<float>(d.att(0, j) * kInvPi);
+    slot[5] = static_cast<float>(d.att(1, j) * kInvPi);
+    slot[6] = static_cast<float>(wrap_angle(d.att(2, j) - yaw) * kInvPi);
+    put3(slot + 7, frame(d.vel.col(j)), 1.0 / kObsVelScale);
   }
 
   // 67-101: enemies of every other team, merged into one nearest-first list.
@@ -106,9 +110,9 @@ void observe(const Model& m, const Data& d, int row, float* out) {
       continue;
     }
     const int j = enemies.idx[s];
-    put3(slot, frame(d.pos.col(j) - p), kObsPosScale);
-    slot[3] = static_cast<float>(std::sqrt(enemies.d2[s]) / kObsPosScale);
-    put3(slot + 4, frame(d.vel.col(j) - v), kObsVelScale);
+    put3(slot, frame(d.pos.col(j) - p), 1.0 / kObsPosScale);
+    slot[3] = static_cast<float>(std::sqrt(enemies.d2[s]) * (1.0 / kObsPosScale));
+    put3(slot + 4, frame(d.vel.col(j) - v), 1.0 / kObsVelScale);
   }
 }
 

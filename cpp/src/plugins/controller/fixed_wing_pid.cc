@@ -7,14 +7,15 @@
 // Beyond `altitude_zone` from the commanded altitude it switches to the book's climb/descend modes
 // (§6.5, altitude state machine): throttle at its limit and pitch holding airspeed, so the aircraft climbs
 // or descends without stalling; this is also what flies a power-off glide (max_throttle = 0).
-// The course is the ground track (wind included), falling back to yaw below 1 m/s ground speed.
+// The course is the ground track (wind included), falling back to yaw below 1 m/s ground speed. Attitude
+// comes from the published roll and pitch, air data from the motion model's air-data rows.
 // Controls are written in the motion model's units: throttle [0, 1], surfaces in rad, Beard signs.
 #include <cmath>
 
 #include "engine/math.h"
 #include "engine/pid.h"
 #include "plugins/motion/fixed_wing_6dof.h"
-#include "plugins/motion/rigid_body.h"
+#include "plugins/motion/lane_math.h"
 #include "swarm/data.h"
 #include "swarm/registry.h"
 
@@ -57,18 +58,17 @@ class FixedWingPid final : public Controller {
       double* s = d.controller_state.col(i).data();
       auto loop = [s](Loop k) { return s + k * kPidStateSize; };
       const auto x = d.motion_state.col(i);
-      const Quat e = x.segment<4>(kQuat);
-      const Eigen::Vector3d euler = quat_to_euler(e);  // NED phi, theta, psi
-      const AirData air = air_data(x.segment<3>(kVel), quat_to_dcm(e), x.segment<3>(kWind));
-      const double p = x(kRate), q = x(kRate + 1);
+      // NED roll and pitch from the published attitude (roll = -phi, pitch = theta; rigid_body.h).
+      const double phi = -d.att(0, i), theta = d.att(1, i);
+      const double p = x(kRate), q = x(kRate + 1), airspeed = x(kAirspeed);
 
       // Lateral: course (ENU, CCW) -> published roll (+ = left wing down) -> NED roll command -> aileron.
       const double ground_speed = d.vel.col(i).head<2>().norm();
-      const double course = ground_speed > 1.0 ? std::atan2(d.vel(1, i), d.vel(0, i)) : d.att(2, i);
+      const double course = ground_speed > 1.0 ? atan2_kernel(d.vel(1, i), d.vel(0, i)) : d.att(2, i);
       const double roll_cmd = pid_step(heading_, loop(kHeading), d.cmd.heading[i], course, dt);
-      d.controls(kAileron, i) = pid_step_rate(roll_, loop(kRoll), -roll_cmd, euler(0), p, dt);
+      d.controls(kAileron, i) = pid_step_rate(roll_, loop(kRoll), -roll_cmd, phi, p, dt);
       // +rudder yaws the nose left (C_n_dr < 0), so a positive sideslip (wind from the right) takes -rudder.
-      d.controls(kRudder, i) = pid_step(sideslip_, loop(kSideslip), 0.0, air.beta, dt);
+      d.controls(kRudder, i) = pid_step(sideslip_, loop(kSideslip), 0.0, x(kBeta), dt);
 
       // Longitudinal, with the altitude state machine.
       const double speed_cmd = clamp(d.cmd.speed[i], min_speed_, max_speed_);
@@ -78,20 +78,20 @@ class FixedWingPid final : public Controller {
         // Bumpless entry (episode start, or back from climb/descend): the integrator starts at the
         // current angle of attack, the pitch that holds a level flight path, instead of at 0.
         double* alt = loop(kAltitude);
-        if (alt[2] == 0.0 && altitude_.ki > 0.0) alt[0] = air.alpha / altitude_.ki;
+        if (alt[2] == 0.0 && altitude_.ki > 0.0) alt[0] = x(kAlpha) / altitude_.ki;
         pitch_cmd = pid_step(altitude_, loop(kAltitude), d.cmd.altitude[i], d.pos(2, i), dt);
-        throttle = throttle_trim_ + pid_step(speed_, loop(kSpeed), speed_cmd, air.airspeed, dt);
+        throttle = throttle_trim_ + pid_step(speed_, loop(kSpeed), speed_cmd, airspeed, dt);
         pid_reset(loop(kSpeedPitch));
       } else {
         // Too slow -> nose down: the pitch-for-airspeed loop's output is the negative of its PID.
-        pitch_cmd = -pid_step(speed_pitch_, loop(kSpeedPitch), speed_cmd, air.airspeed, dt);
+        pitch_cmd = -pid_step(speed_pitch_, loop(kSpeedPitch), speed_cmd, airspeed, dt);
         throttle = altitude_error > 0 ? max_throttle_ : min_throttle_;
         pid_reset(loop(kAltitude));
         pid_reset(loop(kSpeed));
       }
       d.controls(kThrottle, i) = clamp(throttle, min_throttle_, max_throttle_);
       // +elevator pitches the nose down (C_m_de < 0): the elevator is the trim minus the pitch PID.
-      const double pitch_out = pid_step_rate(pitch_, loop(kPitch), pitch_cmd, euler(1), q, dt);
+      const double pitch_out = pid_step_rate(pitch_, loop(kPitch), pitch_cmd, theta, q, dt);
       d.controls(kElevator, i) = clamp(elevator_trim_ - pitch_out, -max_elevator_, max_elevator_);
     }
   }

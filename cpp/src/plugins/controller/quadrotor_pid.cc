@@ -12,6 +12,7 @@
 
 #include "engine/math.h"
 #include "engine/pid.h"
+#include "plugins/motion/lane_math.h"
 #include "plugins/motion/quadrotor.h"
 #include "plugins/motion/rigid_body.h"
 #include "swarm/data.h"
@@ -65,7 +66,7 @@ class QuadrotorPid final : public Controller {
         if (pos_kp_ * distance > brake_speed) v_des *= brake_speed / (pos_kp_ * distance);
         const double horizontal = error.head<2>().norm();
         // Face the goal while far from it; close in, hold the current yaw rather than chase atan2 noise.
-        yaw_des = horizontal > yaw_radius_ ? std::atan2(error.y(), error.x()) : yaw;
+        yaw_des = horizontal > yaw_radius_ ? atan2_kernel(error.y(), error.x()) : yaw;
       } else {
         v_des << d.cmd.speed[i] * std::cos(d.cmd.heading[i]), d.cmd.speed[i] * std::sin(d.cmd.heading[i]),
             alt_kp_ * (d.cmd.altitude[i] - pos.z());
@@ -84,10 +85,11 @@ class QuadrotorPid final : public Controller {
       if (f_xy > f_xy_max) force.head<2>() *= f_xy_max / f_xy;
 
       // Thrust vector -> published roll (+ = left side down) and pitch (+ = nose up) in the yaw frame.
-      const double f_fwd = std::cos(yaw) * force.x() + std::sin(yaw) * force.y();
-      const double f_left = -std::sin(yaw) * force.x() + std::cos(yaw) * force.y();
-      const double pitch_des = -std::atan2(f_fwd, force.z());
-      const double roll_des = std::atan2(f_left, std::hypot(f_fwd, force.z()));
+      const double cos_yaw = std::cos(yaw), sin_yaw = std::sin(yaw);
+      const double f_fwd = cos_yaw * force.x() + sin_yaw * force.y();
+      const double f_left = -sin_yaw * force.x() + cos_yaw * force.y();
+      const double pitch_des = -atan2_kernel(f_fwd, force.z());
+      const double roll_des = atan2_kernel(f_left, std::sqrt(f_fwd * f_fwd + force.z() * force.z()));
       const Vec3 euler_des = att_to_euler_ned(Vec3(roll_des, pitch_des, yaw_des));
 
       // Collective: the part of the desired force along the current rotor axis (-z_body, in NED).
@@ -97,7 +99,7 @@ class QuadrotorPid final : public Controller {
       const double thrust = std::max(0.0, ned_enu(force).dot(-rot.col(2)));
 
       // Attitude PD (NED Euler errors, gyro rates as derivative), as angular accelerations.
-      const Vec3 euler = quat_to_euler(e);
+      const Vec3 euler = att_to_euler_ned(d.att.col(i));  // the published attitude, back in NED
       const Vec3 rate = x.segment<3>(kRate);
       const Vec3 ang_accel(pid_step_rate(att_, loop(kRoll), euler_des(0), euler(0), rate(0), dt),
                            pid_step_rate(att_, loop(kPitch), euler_des(1), euler(1), rate(1), dt),

@@ -13,12 +13,16 @@
 //    negative alpha it would make drag negative and let an unpowered glider gain energy); at trim
 //    (alpha > 0) this is the book's C_D0 + C_Da alpha.
 // RK4 over `substeps` per step with controls and wind held; the quaternion is renormalized after each.
+// Agents are integrated in packs of kLanes (lanes.h), the derivative written per component on lanes.
 #include <cmath>
 
 #include "engine/disturbance.h"
 #include "plugins/motion/fixed_wing_6dof.h"
 #include "plugins/motion/motion_common.h"
+#include "plugins/motion/lane_noise.h"
+#include "plugins/motion/lanes.h"
 #include "plugins/motion/rigid_body.h"
+#include "plugins/motion/rigid_body_lanes.h"
 #include "swarm/data.h"
 #include "swarm/registry.h"
 
@@ -26,7 +30,7 @@ namespace swarm {
 namespace {
 
 using namespace fixed_wing;
-using State = Eigen::Matrix<double, kIntegrated, 1>;
+using PackState = LaneState<kIntegrated>;
 using Vec3 = Eigen::Vector3d;
 
 // One aerodynamic coefficient table: the constant, alpha/beta and rate derivatives, and the surfaces.
@@ -39,8 +43,19 @@ struct Coefficients {
   double stall_alpha, stall_sharpness;
 };
 
-struct Controls {
-  double throttle, aileron, elevator, rudder;
+// Air data (Beard & McLain §2.4) on lanes: the air-relative body velocity (u, v, w) = v_body - R^T wind,
+// airspeed Va, alpha = atan2(w, u) and beta = asin(v / Va), computed as atan2(v, sqrt(u^2 + w^2)) (the
+// same angle without a division or a clamp). Below 1e-6 m/s the angles are undefined and reported as 0.
+struct LaneAir {
+  LaneAir(const Lane& vel_u, const Lane& vel_v, const Lane& vel_w, const LaneDcm& rot, const LaneVec3& wind_ned) {
+    const LaneVec3 wind_body = rot.to_body(wind_ned.x, wind_ned.y, wind_ned.z);
+    u = vel_u - wind_body.x, v = vel_v - wind_body.y, w = vel_w - wind_body.z;
+    uw = (u * u + w * w).sqrt();
+    airspeed = (u * u + v * v + w * w).sqrt();
+    alpha = where_above(airspeed, 1e-6, lane_atan2(w, u), Lane::Zero());
+    beta = where_above(airspeed, 1e-6, lane_atan2(v, uw), Lane::Zero());
+  }
+  Lane u, v, w, uw, airspeed, alpha, beta;
 };
 
 class FixedWing6dof final : public MotionModel {
@@ -68,6 +83,8 @@ class FixedWing6dof final : public MotionModel {
     g6_ = jxz_ / jy_;
     g7_ = ((jx_ - jy_) * jx_ + jxz_ * jxz_) / g;
     g8_ = jx_ / g;
+    inv_mass_ = 1.0 / mass_;
+    inv_jy_ = 1.0 / jy_;
     induced_ = 1.0 / (kPi * c_.oswald * span_ * span_ / area_);  // 1 / (pi e AR), AR = b^2 / S
   }
 
@@ -91,91 +108,97 @@ class FixedWing6dof final : public MotionModel {
     double wind[3];
     disturbance_.reset_wind(d.agent_rng[row], wind);
     s.segment<3>(kWind) = Vec3(wind[0], wind[1], wind[2]);
-    publish(d, row);
+    // Published through a pack of one, so the spawn pose reads exactly as a stepped one would.
+    int rows[kLanes];
+    for (int& r : rows) r = row;
+    publish(d, rows, 1, load_pack<kIntegrated>(d, rows, 0));
   }
 
+  // Integrates the live agents in packs of kLanes (lanes.h); controls and wind are held over the step.
   void step(const Model&, Data& d, int begin, int end, double dt) const override {
     const double h = dt / substeps_;
-    for (int i = begin; i < end; ++i) {
-      if (!d.alive[i]) continue;
-      Rng& rng = d.agent_rng[i];
-      const Controls u{disturbance_.actuate(rng, d.controls(kThrottle, i), 0.0, 1.0),
-                       disturbance_.actuate(rng, d.controls(kAileron, i), -max_aileron_, max_aileron_),
-                       disturbance_.actuate(rng, d.controls(kElevator, i), -max_elevator_, max_elevator_),
-                       disturbance_.actuate(rng, d.controls(kRudder, i), -max_rudder_, max_rudder_)};
-      auto col = d.motion_state.col(i);
-      const Vec3 wind = col.segment<3>(kWind);
-      State x = col.head<kIntegrated>();
-      auto f = [&](const State& s) { return derivative(s, u, wind); };
+    for_each_pack(d, begin, end, [&](const int* rows, int n) {
+      const LaneControls u{actuate_pack(disturbance_, d, rows, n, kThrottle, 0.0, 1.0),
+                           actuate_pack(disturbance_, d, rows, n, kAileron, -max_aileron_, max_aileron_),
+                           actuate_pack(disturbance_, d, rows, n, kElevator, -max_elevator_, max_elevator_),
+                           actuate_pack(disturbance_, d, rows, n, kRudder, -max_rudder_, max_rudder_)};
+      const LaneState<3> w = load_pack<3>(d, rows, kWind);
+      const LaneVec3 wind{w.col(0), w.col(1), w.col(2)};
+      PackState x = load_pack<kIntegrated>(d, rows, 0);
+      auto f = [&](const PackState& s) { return derivative(s, u, wind); };
       for (int k = 0; k < substeps_; ++k) {
         x = rk4_step(x, h, f);
-        quat_normalize(x.segment<4>(kQuat));
+        lane_quat_normalize(x, kQuat);
       }
-      col.head<kIntegrated>() = x;
-      disturbance_.step_wind(rng, col.data() + kWind, dt);
-      publish(d, i);
-    }
+      store_pack(d, rows, n, 0, x);
+      for (int l = 0; l < n; ++l)
+        disturbance_.step_wind(d.agent_rng[rows[l]], d.motion_state.col(rows[l]).data() + kWind, dt);
+      publish(d, rows, n, x);
+    });
   }
 
  private:
-  // Lift and drag coefficients of the wing at angle of attack `alpha`, stall included (eqs. 4.9-4.10).
-  // sa, ca: sin and cos of alpha, passed in because the caller has them from the air velocity.
-  void lift_drag(double alpha, double sa, double ca, double& cl, double& cd) const {
-    const double m = c_.stall_sharpness, a0 = c_.stall_alpha;
-    // exp arguments are capped: beyond ~700 they overflow, and the blend is already 0 or 1 there.
-    const double e1 = std::exp(clamp(-m * (alpha - a0), -600.0, 600.0));
-    const double e2 = std::exp(clamp(m * (alpha + a0), -600.0, 600.0));
-    const double sigma = (1.0 + e1 + e2) / ((1.0 + e1) * (1.0 + e2));
-    const double cl_linear = c_.CL0 + c_.CL_alpha * alpha;
-    const double cl_plate = 2.0 * (alpha >= 0 ? 1.0 : -1.0) * sa * sa * ca;
-    cl = (1.0 - sigma) * cl_linear + sigma * cl_plate;
-    const double cd_attached = c_.CD0 + c_.CD_alpha * std::fabs(alpha) + cl_linear * cl_linear * induced_;
-    const double cd_plate = c_.CD0 + 2.0 * sa * sa;
-    cd = (1.0 - sigma) * cd_attached + sigma * cd_plate;
-  }
+  struct LaneControls {
+    Lane throttle, aileron, elevator, rudder;
+  };
 
-  State derivative(const State& s, const Controls& u, const Vec3& wind_ned) const {
-    const Vec3 v = s.segment<3>(kVel);
-    const Quat e = s.segment<4>(kQuat);
-    const Vec3 w = s.segment<3>(kRate);
-    const double p = w(0), q = w(1), r = w(2);
-    const Eigen::Matrix3d rot = quat_to_dcm(e);
-    const AirData air = air_data(v, rot, wind_ned);
-    const double va = air.airspeed;
-    const double qbar_s = 0.5 * rho_ * va * va * area_;
+  // The state derivative of every lane, term by term as in the header comment.
+  PackState derivative(const PackState& s, const LaneControls& u, const LaneVec3& wind_ned) const {
+    const Lane uu = s.col(kVel), vv = s.col(kVel + 1), ww = s.col(kVel + 2);
+    const Lane p = s.col(kRate), q = s.col(kRate + 1), r = s.col(kRate + 2);
+    const LaneDcm rot(s.col(kQuat), s.col(kQuat + 1), s.col(kQuat + 2), s.col(kQuat + 3));
+
+    const LaneAir air(uu, vv, ww, rot, wind_ned);
+    const Lane &va = air.airspeed, &alpha = air.alpha, &beta = air.beta;
+    const Lane qbar_s = (0.5 * rho_ * area_) * va * va;
     // Nondimensional rates p b / 2Va etc.; at (near) zero airspeed the dynamic pressure is zero anyway.
-    const double inv_2va = va > 1e-3 ? 0.5 / va : 0.0;
-    const double pn = p * span_ * inv_2va, qn = q * chord_ * inv_2va, rn = r * span_ * inv_2va;
-    const double alpha = air.alpha, beta = air.beta;
+    const Lane inv_2va = where_above(va, 1e-3, 0.5 * va.inverse(), Lane::Zero());
+    const Lane pn = p * span_ * inv_2va, qn = q * chord_ * inv_2va, rn = r * span_ * inv_2va;
+    // sin and cos of alpha straight from the air velocity's xz components.
+    const Lane inv_uw = where_above(air.uw, 1e-9, air.uw.inverse(), Lane::Zero());
+    const Lane ca = where_above(air.uw, 1e-9, air.u * inv_uw, Lane::Ones()), sa = air.w * inv_uw;
 
-    // sin and cos of alpha straight from the air velocity's xz components (cheaper than sin(atan2)).
-    const double uw = std::sqrt(air.air_body.x() * air.air_body.x() + air.air_body.z() * air.air_body.z());
-    const double ca = uw > 1e-9 ? air.air_body.x() / uw : 1.0, sa = uw > 1e-9 ? air.air_body.z() / uw : 0.0;
-    double cl, cd;
-    lift_drag(alpha, sa, ca, cl, cd);
-    const double lift = qbar_s * (cl + c_.CL_q * qn + c_.CL_de * u.elevator);
-    const double drag = qbar_s * (cd + c_.CD_q * qn + c_.CD_de * u.elevator);
-    const Vec3 gravity_body = rot.transpose() * Vec3(0.0, 0.0, mass_ * kGravity);
-    Vec3 force;
-    force.x() = -ca * drag + sa * lift + u.throttle * max_thrust_;
-    force.y() = qbar_s * (c_.CY0 + c_.CY_beta * beta + c_.CY_p * pn + c_.CY_r * rn + c_.CY_da * u.aileron +
-                          c_.CY_dr * u.rudder);
-    force.z() = -sa * drag - ca * lift;
-    force += gravity_body;
+    // Lift and drag coefficients with the stall blend (eqs. 4.9-4.10). The exp arguments are capped:
+    // beyond ~700 they overflow, and the blend is already 0 or 1 there.
+    const double m = c_.stall_sharpness, a0 = c_.stall_alpha;
+    const Lane e1 = (-m * (alpha - a0)).max(-600.0).min(600.0).exp();
+    const Lane e2 = (m * (alpha + a0)).max(-600.0).min(600.0).exp();
+    const Lane sigma = (1.0 + e1 + e2) / ((1.0 + e1) * (1.0 + e2));
+    const Lane cl_linear = c_.CL0 + c_.CL_alpha * alpha;
+    // The flat plate's 2 sign(alpha) sin^2(alpha) cos(alpha); sa has alpha's sign.
+    const Lane cl_plate = 2.0 * sa * sa.abs() * ca;
+    const Lane cl = (1.0 - sigma) * cl_linear + sigma * cl_plate;
+    const Lane cd_attached = c_.CD0 + c_.CD_alpha * alpha.abs() + cl_linear * cl_linear * induced_;
+    const Lane cd_plate = c_.CD0 + 2.0 * sa * sa;
+    const Lane cd = (1.0 - sigma) * cd_attached + sigma * cd_plate;
 
-    const double ell = qbar_s * span_ * (c_.Cl0 + c_.Cl_beta * beta + c_.Cl_p * pn + c_.Cl_r * rn +
+    const Lane lift = qbar_s * (cl + c_.CL_q * qn + c_.CL_de * u.elevator);
+    const Lane drag = qbar_s * (cd + c_.CD_q * qn + c_.CD_de * u.elevator);
+    // Gravity in the body frame is R^T (0, 0, m g): the third row of R.
+    const double weight = mass_ * kGravity;
+    const Lane fx = -ca * drag + sa * lift + max_thrust_ * u.throttle + weight * rot.r20;
+    const Lane fy = qbar_s * (c_.CY0 + c_.CY_beta * beta + c_.CY_p * pn + c_.CY_r * rn + c_.CY_da * u.aileron +
+                              c_.CY_dr * u.rudder) +
+                    weight * rot.r21;
+    const Lane fz = -sa * drag - ca * lift + weight * rot.r22;
+
+    const Lane ell = (qbar_s * span_) * (c_.Cl0 + c_.Cl_beta * beta + c_.Cl_p * pn + c_.Cl_r * rn +
                                          c_.Cl_da * u.aileron + c_.Cl_dr * u.rudder);
-    const double em = qbar_s * chord_ * (c_.Cm0 + c_.Cm_alpha * alpha + c_.Cm_q * qn + c_.Cm_de * u.elevator);
-    const double en = qbar_s * span_ * (c_.Cn0 + c_.Cn_beta * beta + c_.Cn_p * pn + c_.Cn_r * rn +
+    const Lane em = (qbar_s * chord_) * (c_.Cm0 + c_.Cm_alpha * alpha + c_.Cm_q * qn + c_.Cm_de * u.elevator);
+    const Lane en = (qbar_s * span_) * (c_.Cn0 + c_.Cn_beta * beta + c_.Cn_p * pn + c_.Cn_r * rn +
                                         c_.Cn_da * u.aileron + c_.Cn_dr * u.rudder);
 
-    State ds;
-    ds.segment<3>(kPos) = rot * v;
-    ds.segment<3>(kVel) = -w.cross(v) + force / mass_;
-    ds.segment<4>(kQuat) = quat_rate(e, w);
-    ds(kRate + 0) = g1_ * p * q - g2_ * q * r + g3_ * ell + g4_ * en;
-    ds(kRate + 1) = g5_ * p * r - g6_ * (p * p - r * r) + em / jy_;
-    ds(kRate + 2) = g7_ * p * q - g1_ * q * r + g4_ * ell + g8_ * en;
+    PackState ds;
+    const LaneVec3 pos_rate = rot.to_ned(uu, vv, ww);
+    ds.col(kPos) = pos_rate.x, ds.col(kPos + 1) = pos_rate.y, ds.col(kPos + 2) = pos_rate.z;
+    // v' = -w x v + F / m
+    ds.col(kVel) = r * vv - q * ww + inv_mass_ * fx;
+    ds.col(kVel + 1) = p * ww - r * uu + inv_mass_ * fy;
+    ds.col(kVel + 2) = q * uu - p * vv + inv_mass_ * fz;
+    lane_quat_rate(s, kQuat, p, q, r, ds);
+    ds.col(kRate) = g1_ * p * q - g2_ * q * r + g3_ * ell + g4_ * en;
+    ds.col(kRate + 1) = g5_ * p * r - g6_ * (p * p - r * r) + inv_jy_ * em;
+    ds.col(kRate + 2) = g7_ * p * q - g1_ * q * r + g4_ * ell + g8_ * en;
     return ds;
   }
 
@@ -191,12 +214,18 @@ class FixedWing6dof final : public MotionModel {
     return clamp((cl_needed - c_.CL0 + k * c_.Cm0) / slope, -c_.stall_alpha, c_.stall_alpha);
   }
 
-  static void publish(Data& d, int i) {
-    const auto s = d.motion_state.col(i);
-    const Quat e = s.segment<4>(kQuat);
-    d.pos.col(i) = ned_enu(s.segment<3>(kPos));
-    d.vel.col(i) = ned_enu(quat_to_dcm(e) * Vec3(s.segment<3>(kVel)));
-    d.att.col(i) = euler_ned_to_att(quat_to_euler(e));
+  // Publishes pose and velocity, and the air data rows with the wind the next step will fly in.
+  static void publish(Data& d, const int* rows, int n, const PackState& x) {
+    const Lane e0 = x.col(kQuat), e1 = x.col(kQuat + 1), e2 = x.col(kQuat + 2), e3 = x.col(kQuat + 3);
+    const LaneDcm rot(e0, e1, e2, e3);
+    const Lane u = x.col(kVel), v = x.col(kVel + 1), w = x.col(kVel + 2);
+    const LaneState<3> wind = load_pack<3>(d, rows, kWind);
+    const LaneAir air(u, v, w, rot, {wind.col(0), wind.col(1), wind.col(2)});
+    LaneState<3> air_rows;
+    air_rows << air.airspeed, air.alpha, air.beta;
+    store_pack(d, rows, n, kAirspeed, air_rows);
+    const LaneVec3 pos{x.col(kPos), x.col(kPos + 1), x.col(kPos + 2)};
+    publish_pack(d, rows, n, pos, rot.to_ned(u, v, w), lane_quat_to_euler(e0, e1, e2, e3));
   }
 
   double mass_, jx_, jy_, jz_, jxz_, area_, span_, chord_, rho_, max_thrust_;
@@ -206,7 +235,7 @@ class FixedWing6dof final : public MotionModel {
   bool spawn_trim_;
   Disturbance disturbance_;
   Coefficients c_;
-  double g1_, g2_, g3_, g4_, g5_, g6_, g7_, g8_, induced_;
+  double g1_, g2_, g3_, g4_, g5_, g6_, g7_, g8_, induced_, inv_mass_, inv_jy_;
 };
 
 ParamTable fixed_wing_params() {

@@ -6,12 +6,16 @@
 //   tau = (l (T_left - T_right), l (T_front - T_back), c_Q (w_right^2 + w_left^2 - w_front^2 - w_back^2)).
 // Rotor speeds follow their commands at once (no motor lag), clamped to [min_rotor, max_rotor].
 // RK4 over `substeps` per step with rotor speeds and wind held; the quaternion is renormalized after each.
+// Agents are integrated in packs of kLanes (lanes.h), the derivative written per component on lanes.
 #include <cmath>
 
 #include "engine/disturbance.h"
 #include "plugins/motion/motion_common.h"
 #include "plugins/motion/quadrotor.h"
+#include "plugins/motion/lane_noise.h"
+#include "plugins/motion/lanes.h"
 #include "plugins/motion/rigid_body.h"
+#include "plugins/motion/rigid_body_lanes.h"
 #include "swarm/data.h"
 #include "swarm/registry.h"
 
@@ -19,7 +23,7 @@ namespace swarm {
 namespace {
 
 using namespace quadrotor;
-using State = Eigen::Matrix<double, kIntegrated, 1>;
+using PackState = LaneState<kIntegrated>;
 using Vec3 = Eigen::Vector3d;
 
 class Quadrotor final : public MotionModel {
@@ -42,58 +46,70 @@ class Quadrotor final : public MotionModel {
     double wind[3];
     disturbance_.reset_wind(d.agent_rng[row], wind);
     s.segment<3>(kWind) = Vec3(wind[0], wind[1], wind[2]);
-    publish(d, row);
+    // Published through a pack of one, so the spawn pose reads exactly as a stepped one would.
+    int rows[kLanes];
+    for (int& r : rows) r = row;
+    publish(d, rows, 1, load_pack<kIntegrated>(d, rows, 0));
   }
 
+  // Integrates the live agents in packs of kLanes (lanes.h); rotor speeds and wind are held over the step.
   void step(const Model&, Data& d, int begin, int end, double dt) const override {
     const double h = dt / substeps_;
-    for (int i = begin; i < end; ++i) {
-      if (!d.alive[i]) continue;
-      Rng& rng = d.agent_rng[i];
-      Eigen::Vector4d thrust;  // per rotor, N
-      for (int k = 0; k < kControlSize; ++k) {
-        const double w = disturbance_.actuate(rng, d.controls(k, i), frame_.min_rotor, frame_.max_rotor);
-        thrust(k) = frame_.c_t * w * w;
-      }
+    for_each_pack(d, begin, end, [&](const int* rows, int n) {
+      Lane rotor_thrust[kControlSize];  // per rotor, N
+      for (int k = 0; k < kControlSize; ++k)
+        rotor_thrust[k] =
+            frame_.c_t * actuate_pack(disturbance_, d, rows, n, k, frame_.min_rotor, frame_.max_rotor).square();
       // Body forces and torques are constant over the step: the rotors are held.
-      const double total = thrust.sum();
-      const Vec3 torque(frame_.arm * (thrust(kLeft) - thrust(kRight)), frame_.arm * (thrust(kFront) - thrust(kBack)),
-                        (frame_.c_q / frame_.c_t) * (thrust(kRight) + thrust(kLeft) - thrust(kFront) - thrust(kBack)));
-      auto col = d.motion_state.col(i);
-      const Vec3 wind = col.segment<3>(kWind);
-      State x = col.head<kIntegrated>();
-      auto f = [&](const State& s) { return derivative(s, total, torque, wind); };
+      const Lane total = rotor_thrust[kFront] + rotor_thrust[kRight] + rotor_thrust[kBack] + rotor_thrust[kLeft];
+      const LaneVec3 torque{frame_.arm * (rotor_thrust[kLeft] - rotor_thrust[kRight]),
+                            frame_.arm * (rotor_thrust[kFront] - rotor_thrust[kBack]),
+                            (frame_.c_q / frame_.c_t) * (rotor_thrust[kRight] + rotor_thrust[kLeft] -
+                                                         rotor_thrust[kFront] - rotor_thrust[kBack])};
+      const LaneState<3> w = load_pack<3>(d, rows, kWind);
+      const LaneVec3 wind{w.col(0), w.col(1), w.col(2)};
+      PackState x = load_pack<kIntegrated>(d, rows, 0);
+      auto f = [&](const PackState& s) { return derivative(s, total, torque, wind); };
       for (int k = 0; k < substeps_; ++k) {
         x = rk4_step(x, h, f);
-        quat_normalize(x.segment<4>(kQuat));
+        lane_quat_normalize(x, kQuat);
       }
-      col.head<kIntegrated>() = x;
-      disturbance_.step_wind(rng, col.data() + kWind, dt);
-      publish(d, i);
-    }
+      store_pack(d, rows, n, 0, x);
+      for (int l = 0; l < n; ++l)
+        disturbance_.step_wind(d.agent_rng[rows[l]], d.motion_state.col(rows[l]).data() + kWind, dt);
+      publish(d, rows, n, x);
+    });
   }
 
  private:
-  State derivative(const State& s, double total_thrust, const Vec3& torque, const Vec3& wind_ned) const {
-    const Vec3 v = s.segment<3>(kVel);
-    const Quat e = s.segment<4>(kQuat);
-    const Vec3 w = s.segment<3>(kRate);
-    const Eigen::Matrix3d rot = quat_to_dcm(e);
-    const Vec3 v_air = v - wind_ned;
-    const Vec3 drag = -0.5 * frame_.c_d * v_air.norm() * v_air;
-    State ds;
-    ds.segment<3>(kPos) = v;
-    ds.segment<3>(kVel) = Vec3(0.0, 0.0, kGravity) + (rot.col(2) * (-total_thrust) + drag) / frame_.mass;
-    ds.segment<4>(kQuat) = quat_rate(e, w);
-    ds.segment<3>(kRate) = (torque - w.cross(frame_.inertia.cwiseProduct(w))).cwiseQuotient(frame_.inertia);
+  PackState derivative(const PackState& s, const Lane& total_thrust, const LaneVec3& torque,
+                       const LaneVec3& wind_ned) const {
+    const Lane vx = s.col(kVel), vy = s.col(kVel + 1), vz = s.col(kVel + 2);
+    const Lane p = s.col(kRate), q = s.col(kRate + 1), r = s.col(kRate + 2);
+    const LaneDcm rot(s.col(kQuat), s.col(kQuat + 1), s.col(kQuat + 2), s.col(kQuat + 3));
+    const Lane ax = vx - wind_ned.x, ay = vy - wind_ned.y, az = vz - wind_ned.z;  // air-relative
+    const Lane drag_per_v = (-0.5 * frame_.c_d) * (ax * ax + ay * ay + az * az).sqrt();
+    const double ix = frame_.inertia(0), iy = frame_.inertia(1), iz = frame_.inertia(2);
+    const double inv_mass = 1.0 / frame_.mass;
+    PackState ds;
+    ds.col(kPos) = vx, ds.col(kPos + 1) = vy, ds.col(kPos + 2) = vz;
+    // Thrust acts along -z_body, the third column of R.
+    ds.col(kVel) = inv_mass * (rot.r02 * -total_thrust + drag_per_v * ax);
+    ds.col(kVel + 1) = inv_mass * (rot.r12 * -total_thrust + drag_per_v * ay);
+    ds.col(kVel + 2) = kGravity + inv_mass * (rot.r22 * -total_thrust + drag_per_v * az);
+    lane_quat_rate(s, kQuat, p, q, r, ds);
+    // J w' = tau - w x J w, J diagonal.
+    ds.col(kRate) = (1.0 / ix) * (torque.x - (q * (iz * r) - r * (iy * q)));
+    ds.col(kRate + 1) = (1.0 / iy) * (torque.y - (r * (ix * p) - p * (iz * r)));
+    ds.col(kRate + 2) = (1.0 / iz) * (torque.z - (p * (iy * q) - q * (ix * p)));
     return ds;
   }
 
-  static void publish(Data& d, int i) {
-    const auto s = d.motion_state.col(i);
-    d.pos.col(i) = ned_enu(s.segment<3>(kPos));
-    d.vel.col(i) = ned_enu(s.segment<3>(kVel));
-    d.att.col(i) = euler_ned_to_att(quat_to_euler(s.segment<4>(kQuat)));
+  static void publish(Data& d, const int* rows, int n, const PackState& x) {
+    const LaneVec3 pos{x.col(kPos), x.col(kPos + 1), x.col(kPos + 2)};
+    const LaneVec3 vel{x.col(kVel), x.col(kVel + 1), x.col(kVel + 2)};
+    publish_pack(d, rows, n, pos, vel,
+                 lane_quat_to_euler(x.col(kQuat), x.col(kQuat + 1), x.col(kQuat + 2), x.col(kQuat + 3)));
   }
 
   Airframe frame_;
