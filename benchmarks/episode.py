@@ -33,8 +33,11 @@ def episode_figures(mission: str, repeats: int) -> dict:
     sim = Simulator(load_mission(mission))
     (name, info), = list(sim.policies.items())[:1]
     params = np.asarray(sim.initial_params(name), dtype=np.float32)
-    result = best_of(repeats, lambda: sim.run(policies={name: params}, profile=True, record=True))
-    policy_agent_steps = int(result.replay["alive"][:-1][:, np.isin(result.replay["team"], info.teams)].sum())
+    # Timed as training runs it, without recording; the same episode (same seed) is then recorded once
+    # to count the agent-steps the policy ran for.
+    result = best_of(repeats, lambda: sim.run(policies={name: params}, profile=True))
+    replay = sim.run(policies={name: params}, record=True).replay
+    policy_agent_steps = int(replay["alive"][:-1][:, np.isin(replay["team"], info.teams)].sum())
     mean_batch = max(1, round(policy_agent_steps / result.steps))
     floor = min(sim._engine.time_policy_forward(name, params, mean_batch, result.steps) for _ in range(repeats))
     return {"mission": sim.mission.name, "agents": sim.n_agents, "steps": result.steps,
@@ -54,8 +57,8 @@ def scaling_figures(mission: str, repeats: int) -> dict:
             middle, half = (lo + hi) / 2, (hi - lo) / 2 * stretch
             overrides += [f"entities.{i}.count={n}", f"entities.{i}.spawn.y=[{middle - half},{middle + half}]"]
         sim = Simulator(load_mission(mission, overrides))
-        result = best_of(repeats, lambda: sim.run(profile=True, record=True))
-        agent_steps = int(result.replay["alive"][:-1].sum())
+        result = best_of(repeats, lambda: sim.run(profile=True))
+        agent_steps = int(sim.run(record=True).replay["alive"][:-1].sum())
         without_mlp = result.wall_time - result.stage_seconds["policy"]
         out[n] = {"agent_steps": agent_steps, "episode_s": result.wall_time,
                   "us_per_agent_step_without_mlp": without_mlp / agent_steps * 1e6,

@@ -10,6 +10,7 @@
 #include "engine/mlp.h"
 #include "engine/observation.h"
 #include "engine/sensing.h"
+#include "plugins/motion/lane_math.h"
 #include "swarm/engine.h"
 #include "swarm/registry.h"
 
@@ -163,6 +164,30 @@ const char* activation_name(Activation a) {
     case Activation::Linear: return "linear";
   }
   return "?";
+}
+
+// Applies one of the motion models' lane functions (plugins/motion/lane_math.h) to whole arrays, eight
+// values at a time (accuracy test hook). The last pack is padded with its last value.
+using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+py::array_t<double> lane_function(const std::string& name, const DoubleArray& a, const DoubleArray& b) {
+  if (name != "atan2" && name != "asin" && name != "cos_2pi")
+    throw std::invalid_argument("unknown lane function '" + name + "' (atan2, asin or cos_2pi)");
+  if (a.size() != b.size()) throw std::invalid_argument("lane_function: the two arrays differ in size");
+  const py::ssize_t n = a.size();
+  py::array_t<double> out(n);
+  const double *pa = a.data(), *pb = b.data();
+  double* po = out.mutable_data();
+  for (py::ssize_t begin = 0; begin < n; begin += kLanes) {
+    Lane x, y;
+    for (int l = 0; l < kLanes; ++l) {
+      const py::ssize_t i = std::min<py::ssize_t>(begin + l, n - 1);
+      x[l] = pa[i], y[l] = pb[i];
+    }
+    const Lane r = name == "atan2" ? lane_atan2(x, y) : name == "asin" ? lane_asin(x) : lane_cos_2pi(x);
+    for (int l = 0; l < kLanes && begin + l < n; ++l) po[begin + l] = r[l];
+  }
+  return out;
 }
 
 // Debug/test entry point for the spatial index: the k nearest allies and enemies of every point, as
@@ -361,6 +386,8 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("agent_kind", &Engine::agent_kind);
   m.def("k_nearest", &k_nearest, py::arg("pos"), py::arg("team"), py::arg("k") = kObsAllies, py::arg("sensor_range") = 0.0,
         "Indices of the k nearest allies and enemies of every point (spatial-index test hook).");
+  m.def("lane_function", &lane_function, py::arg("name"), py::arg("a"), py::arg("b"),
+        "atan2(a, b), asin(a) or cos(2 pi a) as the motion models compute them on SIMD lanes (test hook).");
   m.attr("OBS_SIZE") = kObsSize;
   m.attr("OBS_VERSION") = kObsVersion;
   m.attr("EVENT_TYPES") = py::make_tuple("shot", "kill", "ground_collision", "midair_collision", "base_hit");

@@ -38,6 +38,25 @@ def test_default_seed_is_the_missions():
     assert sim.run().teams == sim.run(seed=1).teams
 
 
+PHYSICS = MISSIONS.parent / "tests" / "physics" / "missions"
+
+
+def test_an_agent_moves_the_same_whatever_its_pack_mates():
+    # The 6-DoF models integrate agents eight to a SIMD pack, each lane with its own substep count. An
+    # aircraft flying alone (its pack padded with copies of itself) and the same aircraft among eight
+    # others (different gusts, so different airspeeds and substep counts in the dive) take the same
+    # path to the bit.
+    dive = ["run.duration=30", "entities.0.spawn.x=[0, 4000]", "entities.0.spawn.z=[3000, 3000]",
+            "entities.0.motion={plugin: fixed_wing_6dof, gust_std: 3}", "entities.0.controller.max_speed=150",
+            "entities.0.controller.max_pitch_deg=80",
+            "entities.0.autonomy={plugin: waypoints, points: [[0, 3000, 0]], speed: 150}"]
+    alone = swarm.Simulator(PHYSICS / "fixed_wing.yaml", dive).run(seed=3, record=True).replay
+    among = swarm.Simulator(PHYSICS / "fixed_wing.yaml", dive + ["entities.0.count=9"]).run(seed=3, record=True).replay
+    assert np.array_equal(alone["pos"][:, 0], among["pos"][:, 0])
+    assert np.array_equal(alone["att"][:, 0], among["att"][:, 0])
+    assert not np.array_equal(among["pos"][:, 0], among["pos"][:, 1])
+
+
 def test_golden_score():
     """Pins one episode's outcome; a change here is a change in simulated behaviour and must be deliberate."""
     result = swarm.Simulator(MISSIONS / "team_match_small.xml").run(seed=7)
@@ -47,5 +66,7 @@ def test_golden_score():
     assert round(result.teams["blue"].score, 9) == GOLDEN_BLUE_SCORE
 
 
-GOLDEN_TEAM_MATCH_SMALL_SEED_7 = (600, {"blue": (3, 2, 0, 0, 0, 5, 3), "red": (2, 4, 1, 0, 0, 2, 2)})
-GOLDEN_BLUE_SCORE = 29.913248972
+# Last changed when the 6-DoF models moved to SIMD packs: their own atan2/asin/cos kernels, packed
+# actuator noise and airspeed-scheduled substeps (fixed_wing_6dof) or 2 substeps (quadrotor).
+GOLDEN_TEAM_MATCH_SMALL_SEED_7 = (600, {"blue": (3, 3, 0, 0, 0, 5, 3), "red": (3, 4, 1, 0, 0, 4, 3)})
+GOLDEN_BLUE_SCORE = 29.923553905

@@ -7,7 +7,7 @@ from tests.conftest import one_agent_mission
 
 # Inertias at the table's lower bound with one RK4 substep make the roll and pitch modes far too stiff
 # for the step: a real, user-reachable divergence of the 6-DoF model.
-STIFF = {"plugin": "fixed_wing_6dof", "Jx": 1e-6, "Jy": 1e-6, "Jz": 1e-6, "Jxz": 0, "substeps": 1}
+STIFF = {"plugin": "fixed_wing_6dof", "Jx": 1e-6, "Jy": 1e-6, "Jz": 1e-6, "Jxz": 0, "substeps": 1, "max_h_lambda": 0}
 
 
 def test_diverging_agents_are_removed_counted_and_reported(write_mission, tmp_path):

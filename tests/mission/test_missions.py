@@ -48,7 +48,7 @@ def test_paper_sizes_of_base_attack():
 def test_defaults_are_filled_from_the_registry():
     spec = swarm.load_mission(MISSIONS / "base_attack_small.yaml")
     blue = spec.entities[0]
-    assert blue.motion.params["max_thrust"] == 50.0 and blue.motion.params["substeps"] == 5
+    assert blue.motion.params["max_thrust"] == 50.0 and blue.motion.params["max_h_lambda"] == 1.0
     assert spec.score.name == "combat_score" and spec.score.params["kill"] == 10.0
 
 

@@ -24,7 +24,7 @@ CASES = {
         "altitude_kp: 1000, max_roll_deg: 89, max_pitch_deg: 89, max_throttle: 0}"),
     "fixed_wing_from_rest_one_substep": (
         "fixed_wing.yaml", "entities.0.speed=0",
-        "entities.0.motion={plugin: fixed_wing_6dof, spawn_trim: false, substeps: 1}"),
+        "entities.0.motion={plugin: fixed_wing_6dof, spawn_trim: false, substeps: 1, max_h_lambda: 0}"),
     "fixed_wing_fast_dive_with_noise": (
         "fixed_wing.yaml", "entities.0.speed=100", "entities.0.autonomy={plugin: waypoints, points: [[0, 0, -5000]]}",
         "entities.0.motion={plugin: fixed_wing_6dof, gust_std: 10, gust_tau: 1, actuator_noise: 1}",

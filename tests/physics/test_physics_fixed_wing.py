@@ -100,14 +100,33 @@ def test_unpowered_energy_never_grows_in_violent_manoeuvres(fixed_wing):
     assert np.diff(energy).max() <= 1e-3 * energy[0]
 
 
-def test_substeps_5_and_20_agree(fixed_wing):
+def test_default_substeps_and_20_agree(fixed_wing):
+    # By default the substeps follow the airspeed (docs/models.md): 2 per 0.1 s step at cruise. Over a
+    # 30 s climbing turn they stay within 5 cm of 20 substeps (measured: ~1 mm).
     common = ("run.duration=30", waypoint(0, 3000, 230))
-    f5 = fixed_wing(*common, "entities.0.motion.substeps=5")
+    f2 = fixed_wing(*common)
     f20 = fixed_wing(*common, "entities.0.motion.substeps=20")
-    assert np.linalg.norm(f5.pos - f20.pos, axis=1).max() <= 1.0
+    assert np.linalg.norm(f2.pos - f20.pos, axis=1).max() <= 0.05
     # and the comparison is not vacuous: one substep per step is visibly different from twenty
-    f1 = fixed_wing(*common, "entities.0.motion.substeps=1")
-    assert not np.array_equal(f1.pos, f20.pos)
+    f1 = fixed_wing(*common, "entities.0.motion.max_h_lambda=0")
+    assert np.linalg.norm(f1.pos - f20.pos, axis=1).max() > 10 * np.linalg.norm(f2.pos - f20.pos, axis=1).max()
+
+
+def test_substeps_follow_the_airspeed_in_a_steep_fast_dive(fixed_wing):
+    # The fastest mode, roll subsidence, scales with airspeed (about -0.45 Va 1/s for the Aerosonde).
+    # Diving at 70 m/s, beyond what the missions fly (<= 51 m/s), it reaches -31 1/s: one substep
+    # (h lambda = -3.1) is outside RK4's stability interval and diverges; the default takes 4 there
+    # (h |lambda| <= 1) and stays stable and close to twenty.
+    dive = ("run.duration=40", "entities.0.spawn.z=[3000, 3000]", "entities.0.controller.max_speed=150",
+            "entities.0.controller.max_pitch_deg=80", "entities.0.controller.speed_pitch_kp=0.5",
+            waypoint(3000, 2000, 0, speed=150))
+    f2 = fixed_wing(*dive)
+    f20 = fixed_wing(*dive, "entities.0.motion.substeps=20")
+    assert f20.speed.max() > 65.0
+    assert abs(f2.speed.max() - f20.speed.max()) < 0.02 * f20.speed.max()
+    assert np.linalg.norm(f2.pos - f20.pos, axis=1).max() < 0.02 * np.linalg.norm(f20.pos[-1] - f20.pos[0])
+    f1 = fixed_wing(*dive, "entities.0.motion.max_h_lambda=0")
+    assert f1.result.teams["blue"].nonfinite == 1 or f1.speed.max() > 1e3
 
 
 def test_stall_limits_slow_flight(fixed_wing):

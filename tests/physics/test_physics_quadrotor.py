@@ -54,11 +54,12 @@ def test_hover_with_the_default_disturbances_stays_close(quadrotor):
     assert np.linalg.norm(f.pos - f.pos[0], axis=1).max() > 1e-3  # the disturbances did act
 
 
-def test_substeps_5_and_20_agree(quadrotor):
+def test_default_substeps_and_20_agree(quadrotor):
+    # The default is 2 RK4 substeps per 0.1 s step (docs/models.md); measured difference ~2e-6 m.
     common = ("run.duration=30", "entities.0.autonomy={plugin: waypoints, points: [[100, 50, 120]]}")
-    f5 = quadrotor(*common, "entities.0.motion.substeps=5")
+    f2 = quadrotor(*common)
     f20 = quadrotor(*common, "entities.0.motion.substeps=20")
-    assert np.linalg.norm(f5.pos - f20.pos, axis=1).max() <= 1.0
+    assert np.linalg.norm(f2.pos - f20.pos, axis=1).max() <= 0.01
 
 
 def test_published_attitude_convention(quadrotor):

@@ -57,6 +57,7 @@ struct TeamGrid {
   int n_items = 0;                 // live agents in the grid
   std::vector<int> start;          // (max_cells + 1) first index into items of each cell
   std::vector<int> items;          // (team size) agent rows, grouped by cell, ascending within a cell
+  Eigen::MatrixX3d item_pos;       // (team size x 3) position of each item, in items' order: x, y, z columns
   std::vector<int> cell_of;        // (team size) scratch: cell of each live member
 };
 
@@ -66,6 +67,7 @@ struct PolicyBuffers {
   Eigen::MatrixXf obs;               // (102 x rows) observation columns; the first n_live are valid
   std::vector<Eigen::MatrixXf> act;  // per layer (out x rows); act.back() holds the outputs
   std::vector<int> live;             // (rows) agent row of each valid column
+  Eigen::Matrix2Xd heading;          // (2 x rows) cos and sin of each observer's yaw: its heading frame
   int n_live = 0;
 };
 

@@ -15,7 +15,6 @@ namespace {
 // Rotation by -yaw about z: world -> heading frame.
 struct HeadingFrame {
   double c, s;
-  explicit HeadingFrame(double yaw) : c(std::cos(yaw)), s(std::sin(yaw)) {}
   Eigen::Vector3d operator()(const Eigen::Vector3d& w) const {
     return {c * w.x() + s * w.y(), -s * w.x() + c * w.y(), w.z()};
   }
@@ -51,14 +50,16 @@ void make_sense_buffers(const Model& m, Data& d) {
     b.act.resize(net.layers.size() - 1);
     for (size_t l = 1; l < net.layers.size(); ++l) b.act[l - 1].setZero(net.layers[l], rows);
     b.live.assign(rows, -1);
+    b.heading.setZero(2, rows);
     b.n_live = 0;
   }
 }
 
-void observe(const Model& m, const Data& d, int row, float* out) {
+void observe(const Model& m, const Data& d, int row, float* out, double* heading) {
   const Eigen::Vector3d p = d.pos.col(row), v = d.vel.col(row);
   const double yaw = d.att(2, row);
-  const HeadingFrame frame(yaw);
+  const HeadingFrame frame{std::cos(yaw), std::sin(yaw)};
+  heading[0] = frame.c, heading[1] = frame.s;
   const int team = m.agent_team[row];
 
   // 0-8: own state. Position is absolute (world frame) so the policy knows where the ground and the
@@ -130,7 +131,7 @@ void sense_stage(const Model& m, Data& d) {
       const int col = b.n_live++;
       b.live[col] = row;
       d.policy_col[row] = col;
-      observe(m, d, row, b.obs.col(col).data());
+      observe(m, d, row, b.obs.col(col).data(), b.heading.col(col).data());
     }
   }
 }

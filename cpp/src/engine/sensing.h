@@ -22,6 +22,13 @@ struct Neighbours {
   double d2[kMaxNeighbours];  // squared distances, m^2
 };
 
+// Squared 3-D distance from q to item s of grid g; the one formula every query uses, so that the scan and
+// cell paths of query_grid, and for_each_within, agree to the bit.
+inline double distance2(const TeamGrid& g, int s, const Eigen::Vector3d& q) {
+  const double dx = g.item_pos(s, 0) - q.x(), dy = g.item_pos(s, 1) - q.y(), dz = g.item_pos(s, 2) - q.z();
+  return dx * dx + dy * dy + dz * dz;
+}
+
 // Sizes one grid per team for the given members (agent rows); called once by make_data.
 void init_grids(std::vector<TeamGrid>& grids, const std::vector<std::vector<int>>& team_rows);
 
@@ -50,9 +57,8 @@ void for_each_within(const TeamGrid& g, const Eigen::Matrix3Xd& pos, const Eigen
     for (int ix = ix0; ix <= ix1; ++ix) {
       const int c = iy * g.nx + ix;
       for (int s = g.start[c]; s < g.start[c + 1]; ++s) {
-        const int j = g.items[s];
-        const double d2 = (pos.col(j) - q).squaredNorm();
-        if (d2 <= range2) fn(j, d2);
+        const double d2 = distance2(g, s, q);
+        if (d2 <= range2) fn(g.items[s], d2);
       }
     }
   }

@@ -45,8 +45,10 @@ void motion_stage(const Model& m, Data& d) {
 void nonfinite_stage(const Model& m, Data& d) {
   for (int i = 0; i < m.n_agent; ++i) {
     if (!d.alive[i]) continue;
-    const bool finite = d.pos.col(i).allFinite() && d.vel.col(i).allFinite() && d.att.col(i).allFinite() &&
-                        d.motion_state.col(i).allFinite();
+    // x * 0 is 0 for every finite x and NaN otherwise: one vectorized sum instead of a test per value.
+    const double zero = (d.pos.col(i).array() * 0.0).sum() + (d.vel.col(i).array() * 0.0).sum() +
+                        (d.att.col(i).array() * 0.0).sum() + (d.motion_state.col(i).array() * 0.0).sum();
+    const bool finite = zero == 0.0;
     if (finite) continue;
     d.pos.col(i) = d.prev_pos.col(i);
     d.vel.col(i).setZero();

@@ -6,6 +6,7 @@
 
 #include "engine/math.h"
 #include "engine/observation.h"
+#include "plugins/motion/lane_math.h"
 #include "swarm/data.h"
 #include "swarm/registry.h"
 
@@ -40,7 +41,8 @@ class Neural final : public PolicyAutonomy {
   void decide(const Model& m, Data& d, int begin, int end) const override {
     if (begin >= end) return;
     const Group& g = m.groups[m.agent_group[begin]];
-    const Eigen::MatrixXf& out = d.policy[g.policy].act.back();
+    const PolicyBuffers& buffers = d.policy[g.policy];
+    const Eigen::MatrixXf& out = buffers.act.back();
     for (int i = begin; i < end; ++i) {
       const int col = d.policy_col[i];
       if (!d.alive[i] || col < 0) continue;
@@ -51,12 +53,13 @@ class Neural final : public PolicyAutonomy {
       const double yaw = d.att(2, i);
       if (mapping_ == kTargetPoint) {
         const Eigen::Vector3d ref = kTargetReach * o;  // heading frame
-        const double c = std::cos(yaw), s = std::sin(yaw);
+        const double c = buffers.heading(0, col), s = buffers.heading(1, col);  // the observation's frame
         const Eigen::Vector3d world(c * ref.x() - s * ref.y(), s * ref.x() + c * ref.y(), ref.z());
         // A point within hold_radius of the agent gives no direction (atan2(0, 0) is arbitrary, and
         // "the current yaw" would let noise and wind walk the heading away): the previous command
         // holds instead, so an all-zero policy flies straight and level on its spawn heading.
-        if (ref.head<2>().norm() >= hold_radius_) d.autonomy_state(0, i) = wrap_angle(yaw + std::atan2(ref.y(), ref.x()));
+        if (ref.head<2>().norm() >= hold_radius_)
+          d.autonomy_state(0, i) = wrap_angle(yaw + atan2_kernel(ref.y(), ref.x()));
         if (std::fabs(ref.z()) >= hold_radius_) d.autonomy_state(1, i) = d.pos(2, i) + ref.z();
         d.cmd.heading[i] = d.autonomy_state(0, i);
         d.cmd.altitude[i] = d.autonomy_state(1, i);

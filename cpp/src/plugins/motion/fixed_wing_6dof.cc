@@ -12,8 +12,11 @@
 //    flat plate C_D0 + 2 sin^2(alpha). C_Da acts on |alpha| (the linear term is a small-alpha fit; on
 //    negative alpha it would make drag negative and let an unpowered glider gain energy); at trim
 //    (alpha > 0) this is the book's C_D0 + C_Da alpha.
-// RK4 over `substeps` per step with controls and wind held; the quaternion is renormalized after each.
+// RK4 substeps with controls and wind held, the quaternion renormalized after each. Their number follows
+// the airspeed: the rate-damping modes stiffen linearly with it, and each agent takes just enough
+// substeps to keep h |lambda| <= max_h_lambda (2 at cruise, 5 at 100 m/s; docs/models.md).
 // Agents are integrated in packs of kLanes (lanes.h), the derivative written per component on lanes.
+#include <algorithm>
 #include <cmath>
 
 #include "engine/disturbance.h"
@@ -31,6 +34,8 @@ namespace {
 
 using namespace fixed_wing;
 using PackState = LaneState<kIntegrated>;
+
+constexpr int kMaxSubsteps = 1000;
 using Vec3 = Eigen::Vector3d;
 
 // One aerodynamic coefficient table: the constant, alpha/beta and rate derivatives, and the surfaces.
@@ -65,7 +70,8 @@ class FixedWing6dof final : public MotionModel {
         area_(p.get("S")), span_(p.get("b")), chord_(p.get("c")), rho_(p.get("rho")),
         max_thrust_(p.get("max_thrust")), max_aileron_(deg2rad(p.get("max_aileron_deg"))),
         max_elevator_(deg2rad(p.get("max_elevator_deg"))), max_rudder_(deg2rad(p.get("max_rudder_deg"))),
-        substeps_(p.get_int("substeps")), radius_(p.get("radius")), spawn_trim_(p.get_bool("spawn_trim")),
+        min_substeps_(p.get_int("substeps")), max_h_lambda_(p.get("max_h_lambda")), radius_(p.get("radius")),
+        spawn_trim_(p.get_bool("spawn_trim")),
         disturbance_(p) {
     c_ = {p.get("CL0"), p.get("CL_alpha"), p.get("CL_q"), p.get("CL_de"), p.get("CD0"), p.get("CD_alpha"),
           p.get("CD_q"), p.get("CD_de"), p.get("oswald"), p.get("CY0"), p.get("CY_beta"), p.get("CY_p"),
@@ -83,6 +89,13 @@ class FixedWing6dof final : public MotionModel {
     g6_ = jxz_ / jy_;
     g7_ = ((jx_ - jy_) * jx_ + jxz_ * jxz_) / g;
     g8_ = jx_ / g;
+    // The fastest modes are the rate dampings; their eigenvalues grow linearly with airspeed (Beard &
+    // McLain §5.4, e.g. roll: a_phi1 = -1/4 rho Va S b^2 C_p_p with C_p_p = Gamma3 C_l_p + Gamma4 C_n_p):
+    // stiffness_ is the largest |lambda| / Va of roll, pitch and yaw, 0.45 s^-1 per m/s for the Aerosonde.
+    const double roll = std::fabs(g3_ * c_.Cl_p + g4_ * c_.Cn_p) * span_ * span_;
+    const double pitch = std::fabs(c_.Cm_q / jy_) * chord_ * chord_;
+    const double yaw = std::fabs(g4_ * c_.Cl_r + g8_ * c_.Cn_r) * span_ * span_;
+    stiffness_ = 0.25 * rho_ * area_ * std::max({roll, pitch, yaw});
     inv_mass_ = 1.0 / mass_;
     inv_jy_ = 1.0 / jy_;
     induced_ = 1.0 / (kPi * c_.oswald * span_ * span_ / area_);  // 1 / (pi e AR), AR = b^2 / S
@@ -116,19 +129,29 @@ class FixedWing6dof final : public MotionModel {
 
   // Integrates the live agents in packs of kLanes (lanes.h); controls and wind are held over the step.
   void step(const Model&, Data& d, int begin, int end, double dt) const override {
-    const double h = dt / substeps_;
     for_each_pack(d, begin, end, [&](const int* rows, int n) {
-      const LaneControls u{actuate_pack(disturbance_, d, rows, n, kThrottle, 0.0, 1.0),
-                           actuate_pack(disturbance_, d, rows, n, kAileron, -max_aileron_, max_aileron_),
-                           actuate_pack(disturbance_, d, rows, n, kElevator, -max_elevator_, max_elevator_),
-                           actuate_pack(disturbance_, d, rows, n, kRudder, -max_rudder_, max_rudder_)};
+      const double lo[kControlSize] = {0.0, -max_aileron_, -max_elevator_, -max_rudder_};
+      const double hi[kControlSize] = {1.0, max_aileron_, max_elevator_, max_rudder_};
+      Lane applied[kControlSize];
+      actuate_pack(disturbance_, d, rows, n, lo, hi, applied);
+      const LaneControls u{applied[kThrottle], applied[kAileron], applied[kElevator], applied[kRudder]};
       const LaneState<3> w = load_pack<3>(d, rows, kWind);
       const LaneVec3 wind{w.col(0), w.col(1), w.col(2)};
+      // Each lane's own substep count and step h; a lane that has taken its count keeps its state while
+      // the pack's others go on, so an agent's result does not depend on its pack-mates.
+      const Lane count = substeps_for(load_pack<1>(d, rows, kAirspeed).col(0), dt);
+      const Lane h = dt / count;
       PackState x = load_pack<kIntegrated>(d, rows, 0);
       auto f = [&](const PackState& s) { return derivative(s, u, wind); };
-      for (int k = 0; k < substeps_; ++k) {
-        x = rk4_step(x, h, f);
-        lane_quat_normalize(x, kQuat);
+      const int most = static_cast<int>(count.maxCoeff()), fewest = static_cast<int>(count.minCoeff());
+      for (int k = 0; k < most; ++k) {
+        PackState next = rk4_lanes(x, h, f);
+        lane_quat_normalize(next, kQuat);
+        if (k < fewest) {
+          x = next;
+        } else {
+          for (int c = 0; c < kIntegrated; ++c) x.col(c) = where_above(count, k, next.col(c), x.col(c));
+        }
       }
       store_pack(d, rows, n, 0, x);
       for (int l = 0; l < n; ++l)
@@ -138,6 +161,15 @@ class FixedWing6dof final : public MotionModel {
   }
 
  private:
+  // RK4 substeps for a step of dt at each lane's airspeed: at least `substeps`, and enough that h |lambda|
+  // stays within max_h_lambda for the fastest mode, whose rate grows with airspeed (see the constructor).
+  Lane substeps_for(const Lane& airspeed, double dt) const {
+    const Lane fewest = Lane::Constant(min_substeps_);
+    if (max_h_lambda_ <= 0.0) return fewest;
+    const Lane needed = (dt * stiffness_ / max_h_lambda_ * airspeed).ceil();
+    return where_above(needed, min_substeps_, needed, fewest).min(double{kMaxSubsteps});  // NaN: the fewest
+  }
+
   struct LaneControls {
     Lane throttle, aileron, elevator, rudder;
   };
@@ -230,7 +262,7 @@ class FixedWing6dof final : public MotionModel {
 
   double mass_, jx_, jy_, jz_, jxz_, area_, span_, chord_, rho_, max_thrust_;
   double max_aileron_, max_elevator_, max_rudder_;
-  int substeps_;
+  double min_substeps_, max_h_lambda_, stiffness_;
   double radius_;
   bool spawn_trim_;
   Disturbance disturbance_;
@@ -274,7 +306,10 @@ ParamTable fixed_wing_params() {
       float_param("max_aileron_deg", 30.0, "deg", 0.0, 90.0, "aileron deflection limit"),
       float_param("max_elevator_deg", 30.0, "deg", 0.0, 90.0, "elevator deflection limit"),
       float_param("max_rudder_deg", 15.0, "deg", 0.0, 90.0, "rudder deflection limit"),
-      int_param("substeps", 5, 1, 1000, "RK4 substeps per engine step"),
+      int_param("substeps", 1, 1, kMaxSubsteps, "fewest RK4 substeps per engine step"),
+      float_param("max_h_lambda", 1.0, "", 0.0, 2.5,
+                  "more substeps as airspeed grows, until h |lambda| <= this for the fastest mode "
+                  "(docs/models.md); 0 = always `substeps`"),
       float_param("radius", 1.4478, "m", 0.01, 100.0, "collision sphere radius (default half span)"),
       bool_param("spawn_trim", true, "spawn at the level-flight trim angle of attack for the spawn speed"),
   };

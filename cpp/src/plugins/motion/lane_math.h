@@ -2,7 +2,7 @@
 // and a scalar libm call per lane would undo the packing, so they are computed here from arithmetic and
 // ternaries only, one loop over the lanes that the compiler vectorizes.
 //
-// atan2 (within ~2 ulp of libm; tests/physics/test_lane_math.py):
+// atan2 (within 4 ulp of the exact angle, asin within 6, cos within 3e-16; tests/physics/test_lane_math.py):
 //  1. Octant: with hi = max(|x|, |y|), lo = min(|x|, |y|), the angle a = atan(lo / hi) is in [0, pi/4].
 //  2. Sector: a is within pi/24 of the nearest centre c_k = k pi/12 (k = 0..3), and
 //     atan(lo / hi) = c_k + atan(t), t = (lo - tan(c_k) hi) / (hi + tan(c_k) lo), |t| <= tan(pi/24).
@@ -34,9 +34,12 @@ inline double atan2_kernel(double y, double x) {
   const double centre = s3 ? kC3 : s2 ? kC2 : s1 ? kC1 : 0.0;
   const double den = hi + tan_c * lo;
   const double t = (lo - tan_c * hi) / (den > 0.0 ? den : 1.0);
-  const double z = t * t;
-  const double series =
-      1.0 + z * (-1.0 / 3 + z * (1.0 / 5 + z * (-1.0 / 7 + z * (1.0 / 9 + z * (-1.0 / 11 + z * (1.0 / 13 + z * (-1.0 / 15 + z * (1.0 / 17))))))));
+  // The series in z = t^2 by Estrin's scheme (pairs, then pairs of pairs): a dependency chain of 5
+  // multiply-adds instead of Horner's 9, which is most of this function's latency.
+  const double z = t * t, z2 = z * z, z4 = z2 * z2;
+  const double p01 = 1.0 + z * (-1.0 / 3), p23 = 1.0 / 5 + z * (-1.0 / 7);
+  const double p45 = 1.0 / 9 + z * (-1.0 / 11), p67 = 1.0 / 13 + z * (-1.0 / 15);
+  const double series = (p01 + z2 * p23) + z4 * ((p45 + z2 * p67) + z4 * (1.0 / 17));
   double a = centre + t * series;
   a = ay > ax ? kPiHalf - a : a;
   a = x < 0.0 ? kPiFull - a : a;
@@ -56,24 +59,31 @@ inline Lane lane_asin(const Lane& s) {
   return lane_atan2(c, ((1.0 - c) * (1.0 + c)).sqrt());
 }
 
-// One lane of lane_cos_2pi, branch-free. The reduction is exact: v = u - round(u) and w = v - q/4 with
-// q = round(4 v) are exact in binary floating point, leaving cos(2 pi w) or sin(2 pi w) for
-// |2 pi w| <= pi/4, where the Taylor series below stop at a term below 1e-17.
+// One lane of lane_cos_2pi, branch-free. For u in [0, 1) the reduction is exact: v = u - round(u) in
+// [-1/2, 1/2) and w = v - q/4 with q = round(4 v) are exact in binary floating point, leaving cos or sin
+// of 2 pi w with |2 pi w| <= pi/4, where the Taylor series below stop at a term below 1e-17. (Rounding
+// is done by comparisons: std::floor would keep the loop from vectorizing.)
 inline double cos_2pi_kernel(double u) {
   constexpr double kTwoPi = 6.283185307179586477;
-  const double v = u - std::floor(u + 0.5);
-  const double q = std::floor(4.0 * v + 0.5);  // -2 .. 2: the quarter turn nearest v
+  const double v = u >= 0.5 ? u - 1.0 : u;
+  const double v4 = 4.0 * v;
+  const double q =
+      (v4 >= 1.5 ? 1.0 : 0.0) + (v4 >= 0.5 ? 1.0 : 0.0) + (v4 >= -0.5 ? 1.0 : 0.0) + (v4 >= -1.5 ? 1.0 : 0.0) - 2.0;
   const double t = kTwoPi * (v - 0.25 * q);
   const double z = t * t;
-  // 1/n! for n = 2 .. 17.
-  const double cos_t = 1.0 - z * (1.0 / 2 - z * (1.0 / 24 - z * (1.0 / 720 - z * (1.0 / 40320 - z * (1.0 / 3628800 - z * (1.0 / 479001600 - z * (1.0 / 87178291200 - z * (1.0 / 20922789888000))))))));
-  const double sin_t = t * (1.0 - z * (1.0 / 6 - z * (1.0 / 120 - z * (1.0 / 5040 - z * (1.0 / 362880 - z * (1.0 / 39916800 - z * (1.0 / 6227020800 - z * (1.0 / 1307674368000 - z * (1.0 / 355687428096000)))))))));
+  // Taylor series with the constants 1/n!, n = 2 .. 17, by Horner's rule in z = t^2.
+  const double cos_t =
+      1.0 - z * (1.0 / 2 - z * (1.0 / 24 - z * (1.0 / 720 - z * (1.0 / 40320 - z * (1.0 / 3628800 -
+      z * (1.0 / 479001600 - z * (1.0 / 87178291200 - z * (1.0 / 20922789888000))))))));
+  const double sin_t =
+      t * (1.0 - z * (1.0 / 6 - z * (1.0 / 120 - z * (1.0 / 5040 - z * (1.0 / 362880 - z * (1.0 / 39916800 -
+      z * (1.0 / 6227020800 - z * (1.0 / 1307674368000 - z * (1.0 / 355687428096000)))))))));
   // cos(t + q pi/2): q = 0: cos t; q = +-1: -+sin t; q = +-2: -cos t.
-  const double aq = std::fabs(q);
-  return aq == 0.0 ? cos_t : aq == 2.0 ? -cos_t : (q > 0.0 ? -sin_t : sin_t);
+  const double base = std::fabs(q) == 1.0 ? sin_t : cos_t;
+  return q >= 1.0 || q <= -2.0 ? -base : base;
 }
 
-// cos(2 pi u) for u in [0, 1) (any finite u works), within ~1 ulp of libm.
+// cos(2 pi u) for u in [0, 1).
 inline Lane lane_cos_2pi(const Lane& u) {
   Lane c;
   for (int l = 0; l < kLanes; ++l) c[l] = cos_2pi_kernel(u[l]);

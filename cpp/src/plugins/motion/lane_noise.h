@@ -1,8 +1,9 @@
-// Disturbance::actuate (engine/disturbance.h) for a pack of agents: each lane's command clamped to
-// [lo, hi], plus actuator_noise (hi - lo) N(0, 1), clamped again. Each agent's stream gives the two
-// uniforms its scalar normal() would take, in the same order, so streams advance exactly as before;
-// only the Box-Muller transform sqrt(-2 ln u1) cos(2 pi u2) runs on lanes (libm per lane was a
-// quarter of the motion stage).
+// Disturbance::actuate (engine/disturbance.h) for a pack of agents and all N of their controls: each
+// lane's command k clamped to [lo[k], hi[k]], plus actuator_noise (hi[k] - lo[k]) N(0, 1), clamped again.
+// Each agent's stream gives the uniforms its scalar normal() calls would take, control by control in
+// the same order, so streams advance exactly as with the scalar draws. The stream is copied into a
+// local while it draws (its state then stays in registers), and the Box-Muller transform
+// sqrt(-2 ln u1) cos(2 pi u2) runs on lanes: per-lane libm calls were a quarter of the motion stage.
 #pragma once
 
 #include "engine/disturbance.h"
@@ -12,17 +13,26 @@
 
 namespace swarm {
 
-inline Lane actuate_pack(const Disturbance& disturbance, Data& d, const int* rows, int n, int control, double lo,
-                         double hi) {
-  Lane u;
-  for (int l = 0; l < kLanes; ++l) u[l] = d.controls(control, rows[l]);
-  u = u.max(lo).min(hi);
-  if (disturbance.actuator_noise <= 0.0) return u;
-  Lane u1, u2;
-  for (int l = 0; l < n; ++l) d.agent_rng[rows[l]].normal_uniforms(u1[l], u2[l]);
-  for (int l = n; l < kLanes; ++l) u1[l] = u1[n - 1], u2[l] = u2[n - 1];  // spare lanes draw nothing
-  const Lane normal = (-2.0 * u1.log()).sqrt() * lane_cos_2pi(u2);
-  return (u + disturbance.actuator_noise * (hi - lo) * normal).max(lo).min(hi);
+template <int N>
+void actuate_pack(const Disturbance& disturbance, Data& d, const int* rows, int n, const double (&lo)[N],
+                  const double (&hi)[N], Lane (&out)[N]) {
+  for (int k = 0; k < N; ++k) {
+    for (int l = 0; l < kLanes; ++l) out[k][l] = d.controls(k, rows[l]);
+    out[k] = out[k].max(lo[k]).min(hi[k]);
+  }
+  if (disturbance.actuator_noise <= 0.0) return;
+  alignas(64) double u1[N][kLanes], u2[N][kLanes];
+  for (int l = 0; l < n; ++l) {
+    Rng rng = d.agent_rng[rows[l]];
+    for (int k = 0; k < N; ++k) rng.normal_uniforms(u1[k][l], u2[k][l]);
+    d.agent_rng[rows[l]] = rng;
+  }
+  for (int k = 0; k < N; ++k) {
+    for (int l = n; l < kLanes; ++l) u1[k][l] = u1[k][n - 1], u2[k][l] = u2[k][n - 1];  // spare lanes draw nothing
+    const Lane normal =
+        (-2.0 * Lane(Eigen::Map<const Lane>(u1[k])).log()).sqrt() * lane_cos_2pi(Eigen::Map<const Lane>(u2[k]));
+    out[k] = (out[k] + disturbance.actuator_noise * (hi[k] - lo[k]) * normal).max(lo[k]).min(hi[k]);
+  }
 }
 
 }  // namespace swarm

@@ -26,6 +26,17 @@ inline Lane where_above(const Lane& x, double threshold, const Lane& a, const La
   return out;
 }
 
+// One classical Runge-Kutta step of x' = f(x) with a step h of each lane's own.
+template <typename State, typename Derivative>
+State rk4_lanes(const State& x, const Lane& h, Derivative&& f) {
+  const Lane half = 0.5 * h;
+  const State k1 = f(x);
+  const State k2 = f(x + k1.colwise() * half);
+  const State k3 = f(x + k2.colwise() * half);
+  const State k4 = f(x + k3.colwise() * h);
+  return x + (k1 + 2.0 * k2 + 2.0 * k3 + k4).colwise() * (h / 6.0);
+}
+
 // Calls body(rows, n) for the live agents of [begin, end) in packs: rows[0, n) are the pack's agents,
 // rows[n, kLanes) repeat rows[n - 1] (computed, never written back).
 template <typename Body>

@@ -56,10 +56,11 @@ class Quadrotor final : public MotionModel {
   void step(const Model&, Data& d, int begin, int end, double dt) const override {
     const double h = dt / substeps_;
     for_each_pack(d, begin, end, [&](const int* rows, int n) {
-      Lane rotor_thrust[kControlSize];  // per rotor, N
-      for (int k = 0; k < kControlSize; ++k)
-        rotor_thrust[k] =
-            frame_.c_t * actuate_pack(disturbance_, d, rows, n, k, frame_.min_rotor, frame_.max_rotor).square();
+      const double lo[kControlSize] = {frame_.min_rotor, frame_.min_rotor, frame_.min_rotor, frame_.min_rotor};
+      const double hi[kControlSize] = {frame_.max_rotor, frame_.max_rotor, frame_.max_rotor, frame_.max_rotor};
+      Lane rotor_thrust[kControlSize];  // rotor speeds, then thrust per rotor, N
+      actuate_pack(disturbance_, d, rows, n, lo, hi, rotor_thrust);
+      for (Lane& t : rotor_thrust) t = frame_.c_t * t.square();
       // Body forces and torques are constant over the step: the rotors are held.
       const Lane total = rotor_thrust[kFront] + rotor_thrust[kRight] + rotor_thrust[kBack] + rotor_thrust[kLeft];
       const LaneVec3 torque{frame_.arm * (rotor_thrust[kLeft] - rotor_thrust[kRight]),
@@ -121,7 +122,7 @@ class Quadrotor final : public MotionModel {
 ParamTable quadrotor_params() {
   ParamTable t;
   add_airframe_params(t, "");
-  t.push_back(int_param("substeps", 5, 1, 1000, "RK4 substeps per engine step"));
+  t.push_back(int_param("substeps", 2, 1, 1000, "RK4 substeps per engine step (docs/models.md)"));
   t.push_back(float_param("radius", 0.5, "m", 0.01, 100.0, "collision sphere radius"));
   add_disturbance_params(t);
   return t;

@@ -33,16 +33,6 @@ inline Eigen::Matrix3d quat_to_dcm(const Quat& e) {
   return r;
 }
 
-// Quaternion kinematics e' = 1/2 Omega(p, q, r) e (Beard & McLain, appendix B; the
-// quaternion form of the attitude kinematics of §3.3).
-inline Quat quat_rate(const Quat& e, const Eigen::Vector3d& w) {
-  const double p = w(0), q = w(1), r = w(2);
-  Quat de;
-  de << -p * e(1) - q * e(2) - r * e(3), p * e(0) + r * e(2) - q * e(3), q * e(0) - r * e(1) + p * e(3),
-      r * e(0) + q * e(1) - p * e(2);
-  return 0.5 * de;
-}
-
 // Euler (phi, theta, psi) -> quaternion (Beard & McLain, appendix B; ZYX order).
 inline Quat euler_to_quat(double phi, double theta, double psi) {
   const double cp = std::cos(0.5 * phi), sp = std::sin(0.5 * phi);
@@ -54,31 +44,9 @@ inline Quat euler_to_quat(double phi, double theta, double psi) {
   return e;
 }
 
-// Quaternion -> Euler (phi, theta, psi) (Beard & McLain, appendix B). The asin argument is clamped because
-// rounding can push it just past +-1 in a vertical attitude.
-inline Eigen::Vector3d quat_to_euler(const Quat& e) {
-  const double e0 = e(0), e1 = e(1), e2 = e(2), e3 = e(3);
-  const double phi = std::atan2(2.0 * (e0 * e1 + e2 * e3), e0 * e0 + e3 * e3 - e1 * e1 - e2 * e2);
-  const double theta = std::asin(clamp(2.0 * (e0 * e2 - e1 * e3), -1.0, 1.0));
-  const double psi = std::atan2(2.0 * (e0 * e3 + e1 * e2), e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3);
-  return Eigen::Vector3d(phi, theta, psi);
-}
-
-// NED Euler angles -> the published ENU (roll, pitch, yaw) described at the top of this file.
-inline Eigen::Vector3d euler_ned_to_att(const Eigen::Vector3d& euler) {
-  return Eigen::Vector3d(-euler(0), euler(1), wrap_angle(0.5 * kPi - euler(2)));
-}
-
-// The inverse: published ENU (roll, pitch, yaw) -> NED Euler angles.
+// Published ENU (roll, pitch, yaw) -> NED Euler angles (the inverse of the convention above).
 inline Eigen::Vector3d att_to_euler_ned(const Eigen::Vector3d& att) {
   return Eigen::Vector3d(-att(0), att(1), wrap_angle(0.5 * kPi - att(2)));
-}
-
-// Renormalizes after an integration step; a collapsed quaternion is left as is so the engine's
-// non-finite check, not a silent reset, deals with it.
-inline void quat_normalize(Eigen::Ref<Quat> e) {
-  const double n = e.norm();
-  if (n > 0.0) e /= n;
 }
 
 }  // namespace swarm

@@ -11,7 +11,7 @@ void publish_pack(Data& d, const int* rows, int n, const LaneVec3& pos_ned, cons
     // NED -> ENU swaps the horizontal axes and flips the vertical (rigid_body.h: ned_enu).
     d.pos.col(i) << pos_ned.y[l], pos_ned.x[l], -pos_ned.z[l];
     d.vel.col(i) << vel_ned.y[l], vel_ned.x[l], -vel_ned.z[l];
-    // rigid_body.h: euler_ned_to_att.
+    // The published attitude convention of rigid_body.h.
     d.att.col(i) << -euler.x[l], euler.y[l], wrap_angle(0.5 * kPi - euler.z[l]);
   }
 }

@@ -1,5 +1,6 @@
-// The rigid-body helpers of rigid_body.h on packs of agents (lanes.h): the same formulas (Beard & McLain,
-// Small Unmanned Aircraft, appendix B), written per component so each is one vector expression.
+// Rigid-body helpers on packs of agents (lanes.h), in the frames and conventions of rigid_body.h:
+// quaternion DCM, kinematics, renormalization and Euler angles (Beard & McLain, Small Unmanned
+// Aircraft, appendix B), written per component so each is one vector expression.
 #pragma once
 
 #include <cmath>

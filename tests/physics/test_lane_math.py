@@ -1,0 +1,55 @@
+"""The motion models' own atan2, asin and cos(2 pi u) (cpp/src/plugins/motion/lane_math.h), which they
+evaluate on SIMD lanes, are accurate to a few ulp over their whole domains. References are computed in
+numpy's long double (80-bit on x86), so their own rounding does not count against the kernels."""
+
+import numpy as np
+import pytest
+
+from swarm import _core
+
+
+LD = np.longdouble
+
+
+def ulps(got, want):
+    """|got - want| in units of the last place of want rounded to double."""
+    want64 = want.astype(float)
+    return (np.abs(got.astype(LD) - want) / np.spacing(np.maximum(np.abs(want64), np.finfo(float).tiny))).astype(float)
+
+
+def test_atan2_matches_libm_in_every_octant_and_sector():
+    rng = np.random.default_rng(1)
+    angles = rng.uniform(-np.pi, np.pi, 200_000)
+    radii = 10.0 ** rng.uniform(-8, 8, angles.size)
+    y, x = radii * np.sin(angles), radii * np.cos(angles)
+    # The sector boundaries tan(k pi / 24) and the octant diagonals, where the reduction switches.
+    edges = np.tan(np.array([1, 3, 5]) * np.pi / 24)
+    y = np.concatenate([y, edges, -edges, [1.0, -1.0, 1.0, -1.0], edges * 1e300])
+    x = np.concatenate([x, np.ones(3), -np.ones(3), [1.0, 1.0, -1.0, -1.0], np.ones(3) * 1e300])
+    got = _core.lane_function("atan2", y, x)
+    assert ulps(got, np.arctan2(y.astype(LD), x.astype(LD))).max() <= 4
+
+
+def test_atan2_of_axes_and_zero():
+    y = np.array([0.0, 1.0, 0.0, -1.0, 0.0, 5.0, -5.0])
+    x = np.array([1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0])
+    want = [0.0, np.pi / 2, np.pi, -np.pi / 2, 0.0, np.pi / 2, -np.pi / 2]
+    assert np.allclose(_core.lane_function("atan2", y, x), want, rtol=0, atol=4e-16)
+
+
+def test_asin_matches_libm_and_clamps():
+    s = np.concatenate([np.linspace(-1, 1, 100_001), [1.0 + 1e-15, -1.0 - 1e-15]])
+    got = _core.lane_function("asin", s, s)
+    want = np.arcsin(np.clip(s, -1, 1).astype(LD))
+    # sqrt(1 - s^2) and the division inside atan2 add their roundings: a few ulp, not 1.
+    assert ulps(got, want).max() <= 6
+    assert got[-2] == pytest.approx(np.pi / 2) and got[-1] == pytest.approx(-np.pi / 2)
+
+
+def test_cos_2pi_matches_libm_on_the_unit_interval():
+    rng = np.random.default_rng(2)
+    u = np.concatenate([rng.uniform(0, 1, 200_000), np.arange(8) / 8, [1 - 2**-53, 2**-53]])
+    got = _core.lane_function("cos_2pi", u, u)
+    want = np.cos(2 * LD(np.pi) * u.astype(LD)) if np.finfo(LD).eps < 1e-18 else np.cos(2 * np.pi * u)
+    # Absolute, not relative: near its zeros cos(2 pi u) is tiny and its relative error meaningless.
+    assert np.abs(got.astype(LD) - want).max() <= 3e-16
