@@ -1,6 +1,6 @@
 // Agent packs for the rigid-body motion models: kLanes agents are integrated together, one SIMD lane each,
-// so the 20 derivative evaluations of an RK4 x5 step run as vector instructions over the pack instead of
-// scalar code per agent. A pack's state is a kLanes x N array whose column k holds state k of every lane.
+// so the derivative evaluations of their RK4 substeps run as vector instructions over the pack instead
+// of scalar code per agent. A pack's state is a kLanes x N array whose column k holds state k of every lane.
 //
 // Every agent is always integrated in a full pack: a short last pack repeats its last agent in the spare
 // lanes. The lanes are independent, so an agent's result does not depend on its lane or its pack-mates.
