@@ -28,6 +28,9 @@ find_package(fcl REQUIRED)
 # The engine: a static library with no Python dependency.
 file(GLOB_RECURSE SWARM_ENGINE_SOURCES CONFIGURE_DEPENDS cpp/src/*.cc)
 add_library(swarm_engine STATIC ${SWARM_ENGINE_SOURCES})
+# sensing.cc computes neighbour distances both scalar (cell walks) and on vectors (packed scans); without
+# contraction into FMAs both round the same way, so the two give the same neighbours to the bit.
+set_source_files_properties(cpp/src/engine/sensing.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(swarm_engine PUBLIC cpp/include PRIVATE cpp/src)
 target_link_libraries(swarm_engine PUBLIC Eigen3::Eigen fcl ccd)
 

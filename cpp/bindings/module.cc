@@ -193,11 +193,13 @@ py::array_t<double> lane_function(const std::string& name, const DoubleArray& a,
 // Debug/test entry point for the spatial index: the k nearest allies and enemies of every point, as
 // agent indices (-1 where fewer exist within range).
 py::tuple k_nearest(const py::array_t<double, py::array::c_style | py::array::forcecast>& pos,
-                    const py::array_t<int, py::array::c_style | py::array::forcecast>& team, int k, double range) {
+                    const py::array_t<int, py::array::c_style | py::array::forcecast>& team, int k, double range,
+                    bool packed) {
   if (pos.ndim() != 2 || pos.shape(1) != 3) throw std::invalid_argument("pos must have shape (n, 3)");
   const int n = static_cast<int>(pos.shape(0));
   if (team.ndim() != 1 || team.shape(0) != n) throw std::invalid_argument("team must have shape (n,)");
   if (k < 1 || k > kMaxNeighbours) throw std::invalid_argument("k must be in [1, 16]");
+  if (packed && k != kObsAllies) throw std::invalid_argument("packed queries take k = " + std::to_string(kObsAllies));
   Eigen::Matrix3Xd p(3, n);
   std::vector<std::vector<int>> team_rows;
   for (int i = 0; i < n; ++i) {
@@ -215,9 +217,15 @@ py::tuple k_nearest(const py::array_t<double, py::array::c_style | py::array::fo
   for (int i = 0; i < n; ++i) {
     Neighbours a, e;
     const Eigen::Vector3d q = p.col(i);
-    query_grid(grids[team.at(i)], p, q, i, range2, k, a);
-    for (size_t t = 0; t < grids.size(); ++t)
-      if (static_cast<int>(t) != team.at(i)) query_grid(grids[t], p, q, i, range2, k, e);
+    if (packed) {  // a pack of one observer: the same kernel as the sense stage's packs of eight
+      nearest_in_pack<kObsAllies>(grids[team.at(i)], p, &i, 1, range2, &a);
+      for (size_t t = 0; t < grids.size(); ++t)
+        if (static_cast<int>(t) != team.at(i)) nearest_in_pack<kObsAllies>(grids[t], p, &i, 1, range2, &e);
+    } else {
+      query_grid(grids[team.at(i)], p, q, i, range2, k, a);
+      for (size_t t = 0; t < grids.size(); ++t)
+        if (static_cast<int>(t) != team.at(i)) query_grid(grids[t], p, q, i, range2, k, e);
+    }
     for (int s = 0; s < k; ++s) {
       allies.mutable_at(i, s) = s < a.count ? a.idx[s] : -1;
       enemies.mutable_at(i, s) = s < e.count ? e.idx[s] : -1;
@@ -384,8 +392,10 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("n_agent", &Engine::n_agent)
       .def_property_readonly("agent_team", &Engine::agent_team)
       .def_property_readonly("agent_kind", &Engine::agent_kind);
-  m.def("k_nearest", &k_nearest, py::arg("pos"), py::arg("team"), py::arg("k") = kObsAllies, py::arg("sensor_range") = 0.0,
-        "Indices of the k nearest allies and enemies of every point (spatial-index test hook).");
+  m.def("k_nearest", &k_nearest, py::arg("pos"), py::arg("team"), py::arg("k") = kObsAllies,
+        py::arg("sensor_range") = 0.0, py::arg("packed") = false,
+        "Indices of the k nearest allies and enemies of every point (spatial-index test hook); packed: the "
+        "sense stage's branch-free scan instead of the cell walk.");
   m.def("lane_function", &lane_function, py::arg("name"), py::arg("a"), py::arg("b"),
         "atan2(a, b), asin(a) or cos(2 pi a) as the motion models compute them on SIMD lanes (test hook).");
   m.attr("OBS_SIZE") = kObsSize;

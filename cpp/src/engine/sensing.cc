@@ -219,4 +219,61 @@ void query_grid(const TeamGrid& g, const Eigen::Matrix3Xd& pos, const Eigen::Vec
   }
 }
 
+// Eight doubles as one value of the compiler's vector extension (GCC): arithmetic, comparisons and
+// `mask ? a : b` on it are vector instructions (AVX-512, or AVX2/SSE2 halves). Eigen 3.4 has no
+// vectorized select.
+typedef double Doubles8 __attribute__((vector_size(64)));
+
+// nearest_in_pack: the observers are the lanes of one vector. Each item's distance to all eight is
+// computed together and inserted into each lane's sorted list by selects, so no branch depends on the
+// data. query_grid's cell walk mispredicts whenever positions change, which in an episode is every step;
+// for a small grid this branch-free linear pass is faster (base_attack's sense stage: 0.035 -> 0.027 s).
+// The answer is the same: the same distances to the bit (distance2's formula; this file is compiled
+// without contraction into FMAs, see CMakeLists.txt) and the same order (distance, then row).
+template <int K>
+void nearest_in_pack(const TeamGrid& g, const Eigen::Matrix3Xd& pos, const int* rows, int n, double range2,
+                     Neighbours* best) {
+  static_assert(K >= 1 && K <= kMaxNeighbours, "K nearest");
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const Doubles8 inf = Doubles8{} + kInf, limit = Doubles8{} + range2;
+  // Per lane: the observer, and its list (distance, row as a double), nearest first, inf when empty.
+  Doubles8 qx, qy, qz, self, dist[K], row[K];
+  for (int l = 0; l < 8; ++l) {
+    const int i = rows[l < n ? l : n - 1];
+    qx[l] = pos(0, i), qy[l] = pos(1, i), qz[l] = pos(2, i), self[l] = i;
+    for (int s = 0; s < K; ++s) {
+      const bool held = l < n && s < best[l < n ? l : 0].count;
+      dist[s][l] = held ? best[l].d2[s] : kInf;
+      row[s][l] = held ? best[l].idx[s] : kInf;
+    }
+  }
+  for (int s = 0; s < g.n_items; ++s) {
+    const Doubles8 r = Doubles8{} + static_cast<double>(g.items[s]);
+    const Doubles8 dx = g.item_pos(s, 0) - qx, dy = g.item_pos(s, 1) - qy, dz = g.item_pos(s, 2) - qz;
+    const Doubles8 d = dx * dx + dy * dy + dz * dz;  // distance2's formula
+    const Doubles8 cand = (r == self) | (d > limit) ? inf : d;
+    // Insertion: slot k takes slot k-1's entry if the candidate goes before that, else the candidate if
+    // it goes before slot k's, else keeps its own. Updating from the last slot up reads only old entries.
+    for (int k = K - 1; k >= 0; --k) {
+      const auto before_k = (cand < dist[k]) | ((cand == dist[k]) & (r < row[k]));
+      dist[k] = before_k ? cand : dist[k];
+      row[k] = before_k ? r : row[k];
+      if (k == 0) break;
+      const auto before_prev = (cand < dist[k - 1]) | ((cand == dist[k - 1]) & (r < row[k - 1]));
+      dist[k] = before_prev ? dist[k - 1] : dist[k];
+      row[k] = before_prev ? row[k - 1] : row[k];
+    }
+  }
+  for (int l = 0; l < n; ++l) {
+    Neighbours& b = best[l];
+    b.count = 0;
+    for (int s = 0; s < K && dist[s][l] != kInf; ++s, ++b.count) {
+      b.d2[s] = dist[s][l];
+      b.idx[s] = static_cast<int>(row[s][l]);
+    }
+  }
+}
+
+template void nearest_in_pack<5>(const TeamGrid&, const Eigen::Matrix3Xd&, const int*, int, double, Neighbours*);
+
 }  // namespace swarm

@@ -4,6 +4,8 @@
 // visits a bounded number of cells, so sensing every agent costs O(n) per step, not O(n^2).
 #pragma once
 
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -22,11 +24,14 @@ struct Neighbours {
   double d2[kMaxNeighbours];  // squared distances, m^2
 };
 
-// Squared 3-D distance from q to item s of grid g; the one formula every query uses, so that the scan and
-// cell paths of query_grid, and for_each_within, agree to the bit.
+// The squared length of (dx, dy, dz): the one formula every query uses. sensing.cc, where the queries
+// live, is compiled without FMA contraction (CMakeLists.txt), so that its scalar and vector evaluations
+// (nearest_in_pack) round alike.
+inline double distance2(double dx, double dy, double dz) { return dx * dx + dy * dy + dz * dz; }
+
+// ... from q to item s of grid g.
 inline double distance2(const TeamGrid& g, int s, const Eigen::Vector3d& q) {
-  const double dx = g.item_pos(s, 0) - q.x(), dy = g.item_pos(s, 1) - q.y(), dz = g.item_pos(s, 2) - q.z();
-  return dx * dx + dy * dy + dz * dz;
+  return distance2(g.item_pos(s, 0) - q.x(), g.item_pos(s, 1) - q.y(), g.item_pos(s, 2) - q.z());
 }
 
 // Sizes one grid per team for the given members (agent rows); called once by make_data.
@@ -40,6 +45,16 @@ void build_grids(std::vector<TeamGrid>& grids, const std::vector<std::vector<int
 // `best`. Calling it for several grids with the same `best` gives the k nearest over their union.
 void query_grid(const TeamGrid& grid, const Eigen::Matrix3Xd& pos, const Eigen::Vector3d& q, int exclude,
                 double range2, int k, Neighbours& best);
+
+// Up to this many agents a grid answers the sense stage's queries with nearest_in_pack.
+constexpr int kPackedMax = 64;
+
+// For up to 8 observers at once (rows[0, n), agent rows, all querying grid g with the same range), merges
+// the K nearest of g's agents other than the observer itself into best[0, n), as query_grid would, with
+// no branch on the data (sensing.cc says how). Instantiated for K = 5, the observation's count.
+template <int K>
+void nearest_in_pack(const TeamGrid& g, const Eigen::Matrix3Xd& pos, const int* rows, int n, double range2,
+                     Neighbours* best);
 
 // Calls fn(j, d2) for every agent j of `grid` within `range` of q (3-D distance, d2 its square), in cell
 // order. Visits only the cells overlapping the square of half-width `range` around q.
