@@ -4,8 +4,6 @@
 // visits a bounded number of cells, so sensing every agent costs O(n) per step, not O(n^2).
 #pragma once
 
-#include <cmath>
-#include <limits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -24,9 +22,10 @@ struct Neighbours {
   double d2[kMaxNeighbours];  // squared distances, m^2
 };
 
-// The squared length of (dx, dy, dz): the one formula every query uses. sensing.cc, where the queries
-// live, is compiled without FMA contraction (CMakeLists.txt), so that its scalar and vector evaluations
-// (nearest_in_pack) round alike.
+// The squared length of (dx, dy, dz): the one formula every query uses. sensing.cc, where the sense
+// stage's queries live, is compiled without FMA contraction (CMakeLists.txt), so that their scalar and
+// vector evaluations (query_grid, nearest_in_pack) round alike. (for_each_within, instantiated in the
+// plugins, may fuse; its callers make their own decisions.)
 inline double distance2(double dx, double dy, double dz) { return dx * dx + dy * dy + dz * dz; }
 
 // ... from q to item s of grid g.
