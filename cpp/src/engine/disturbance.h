@@ -4,7 +4,8 @@
 //    process g' = -g / tau + sigma sqrt(2 / tau) w, advanced once per step with its exact discretization
 //    g <- a g + sigma sqrt(1 - a^2) n, a = exp(-dt / tau), so its stationary spread is sigma.
 //  - actuator noise: Gaussian, sigma = actuator_noise * (max - min) of each actuator, added to the
-//    command the vehicle applies over one step (the command column itself is left as written).
+//    command the vehicle applies over one step (the command column itself is left as written); applied
+//    to packs of agents by actuate_pack (plugins/motion/lane_noise.h).
 // Every draw comes from the agent's own stream data.agent_rng[row]. A disturbance whose size is zero
 // draws nothing and adds nothing, so with all of them at zero an episode is bit-identical to a model
 // without them.
@@ -14,7 +15,6 @@
 
 #include <Eigen/Core>
 
-#include "engine/math.h"
 #include "swarm/data.h"
 #include "swarm/params.h"
 
@@ -57,13 +57,6 @@ struct Disturbance {
     const double a = std::exp(-dt / gust_tau);
     const double b = gust_std * std::sqrt(1.0 - a * a);
     for (int k = 0; k < 3; ++k) wind_ned[k] = mean_ned[k] + a * (wind_ned[k] - mean_ned[k]) + b * rng.normal();
-  }
-
-  // The actuator value applied this step: command clamped to its range, plus noise, clamped again.
-  double actuate(Rng& rng, double command, double lo, double hi) const {
-    double u = clamp(command, lo, hi);
-    if (actuator_noise <= 0.0) return u;
-    return clamp(u + actuator_noise * (hi - lo) * rng.normal(), lo, hi);
   }
 };
 

@@ -122,9 +122,8 @@ class FixedWing6dof final : public MotionModel {
     disturbance_.reset_wind(d.agent_rng[row], wind);
     s.segment<3>(kWind) = Vec3(wind[0], wind[1], wind[2]);
     // Published through a pack of one, so the spawn pose reads exactly as a stepped one would.
-    int rows[kLanes];
-    for (int& r : rows) r = row;
-    publish(d, rows, 1, load_pack<kIntegrated>(d, rows, 0));
+    const auto one = pack_of_one(row);
+    publish(d, one.data(), 1, load_pack<kIntegrated>(d, one.data(), 0));
   }
 
   // Integrates the live agents in packs of kLanes (lanes.h); controls and wind are held over the step.
@@ -135,8 +134,7 @@ class FixedWing6dof final : public MotionModel {
       Lane applied[kControlSize];
       actuate_pack(disturbance_, d, rows, n, lo, hi, applied);
       const LaneControls u{applied[kThrottle], applied[kAileron], applied[kElevator], applied[kRudder]};
-      const LaneState<3> w = load_pack<3>(d, rows, kWind);
-      const LaneVec3 wind{w.col(0), w.col(1), w.col(2)};
+      const LaneVec3 wind = load_vec3(d, rows, kWind);
       // Each lane's own substep count and step h; a lane that has taken its count keeps its state while
       // the pack's others go on, so an agent's result does not depend on its pack-mates.
       const Lane count = substeps_for(load_pack<1>(d, rows, kAirspeed).col(0), dt);
@@ -154,8 +152,7 @@ class FixedWing6dof final : public MotionModel {
         }
       }
       store_pack(d, rows, n, 0, x);
-      for (int l = 0; l < n; ++l)
-        disturbance_.step_wind(d.agent_rng[rows[l]], d.motion_state.col(rows[l]).data() + kWind, dt);
+      step_wind_pack(disturbance_, d, rows, n, kWind, dt);
       publish(d, rows, n, x);
     });
   }
@@ -251,8 +248,7 @@ class FixedWing6dof final : public MotionModel {
     const Lane e0 = x.col(kQuat), e1 = x.col(kQuat + 1), e2 = x.col(kQuat + 2), e3 = x.col(kQuat + 3);
     const LaneDcm rot(e0, e1, e2, e3);
     const Lane u = x.col(kVel), v = x.col(kVel + 1), w = x.col(kVel + 2);
-    const LaneState<3> wind = load_pack<3>(d, rows, kWind);
-    const LaneAir air(u, v, w, rot, {wind.col(0), wind.col(1), wind.col(2)});
+    const LaneAir air(u, v, w, rot, load_vec3(d, rows, kWind));
     LaneState<3> air_rows;
     air_rows << air.airspeed, air.alpha, air.beta;
     store_pack(d, rows, n, kAirspeed, air_rows);

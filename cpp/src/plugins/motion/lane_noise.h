@@ -1,7 +1,7 @@
-// Disturbance::actuate (engine/disturbance.h) for a pack of agents and all N of their controls: each
+// The disturbances of engine/disturbance.h for a pack of agents. Actuator noise, for all N controls: each
 // lane's command k clamped to [lo[k], hi[k]], plus actuator_noise (hi[k] - lo[k]) N(0, 1), clamped again.
-// Each agent's stream gives the uniforms its scalar normal() calls would take, control by control in
-// the same order, so streams advance exactly as with the scalar draws. The stream is copied into a
+// Each agent's stream gives the uniforms its scalar normal() calls would take, control by control,
+// so streams advance as with one normal() per control. The stream is copied into a
 // local while it draws (its state then stays in registers), and the Box-Muller transform
 // sqrt(-2 ln u1) cos(2 pi u2) runs on lanes: per-lane libm calls were a quarter of the motion stage.
 #pragma once
@@ -33,6 +33,12 @@ void actuate_pack(const Disturbance& disturbance, Data& d, const int* rows, int 
         (-2.0 * Lane(Eigen::Map<const Lane>(u1[k])).log()).sqrt() * lane_cos_2pi(Eigen::Map<const Lane>(u2[k]));
     out[k] = (out[k] + disturbance.actuator_noise * (hi[k] - lo[k]) * normal).max(lo[k]).min(hi[k]);
   }
+}
+
+// Advances the wind (state rows [wind_row, wind_row + 3)) of the pack's first n agents by one step.
+inline void step_wind_pack(const Disturbance& disturbance, Data& d, const int* rows, int n, int wind_row, double dt) {
+  for (int l = 0; l < n; ++l)
+    disturbance.step_wind(d.agent_rng[rows[l]], d.motion_state.col(rows[l]).data() + wind_row, dt);
 }
 
 }  // namespace swarm

@@ -6,6 +6,8 @@
 // lanes. The lanes are independent, so an agent's result does not depend on its lane or its pack-mates.
 #pragma once
 
+#include <array>
+
 #include <Eigen/Core>
 
 #include "swarm/data.h"
@@ -54,6 +56,14 @@ void for_each_pack(const Data& d, int begin, int end, Body&& body) {
   if (n == 0) return;
   for (int l = n; l < kLanes; ++l) rows[l] = rows[n - 1];
   body(rows, n);
+}
+
+// A pack holding one agent in every lane: how a model publishes a single agent (at reset) with the code
+// and rounding of a stepped pack.
+inline std::array<int, kLanes> pack_of_one(int row) {
+  std::array<int, kLanes> rows;
+  rows.fill(row);
+  return rows;
 }
 
 // Loads state rows [first, first + N) of the pack's agents from data.motion_state.

@@ -47,9 +47,8 @@ class Quadrotor final : public MotionModel {
     disturbance_.reset_wind(d.agent_rng[row], wind);
     s.segment<3>(kWind) = Vec3(wind[0], wind[1], wind[2]);
     // Published through a pack of one, so the spawn pose reads exactly as a stepped one would.
-    int rows[kLanes];
-    for (int& r : rows) r = row;
-    publish(d, rows, 1, load_pack<kIntegrated>(d, rows, 0));
+    const auto one = pack_of_one(row);
+    publish(d, one.data(), 1, load_pack<kIntegrated>(d, one.data(), 0));
   }
 
   // Integrates the live agents in packs of kLanes (lanes.h); rotor speeds and wind are held over the step.
@@ -67,8 +66,7 @@ class Quadrotor final : public MotionModel {
                             frame_.arm * (rotor_thrust[kFront] - rotor_thrust[kBack]),
                             (frame_.c_q / frame_.c_t) * (rotor_thrust[kRight] + rotor_thrust[kLeft] -
                                                          rotor_thrust[kFront] - rotor_thrust[kBack])};
-      const LaneState<3> w = load_pack<3>(d, rows, kWind);
-      const LaneVec3 wind{w.col(0), w.col(1), w.col(2)};
+      const LaneVec3 wind = load_vec3(d, rows, kWind);
       PackState x = load_pack<kIntegrated>(d, rows, 0);
       auto f = [&](const PackState& s) { return derivative(s, total, torque, wind); };
       for (int k = 0; k < substeps_; ++k) {
@@ -76,8 +74,7 @@ class Quadrotor final : public MotionModel {
         lane_quat_normalize(x, kQuat);
       }
       store_pack(d, rows, n, 0, x);
-      for (int l = 0; l < n; ++l)
-        disturbance_.step_wind(d.agent_rng[rows[l]], d.motion_state.col(rows[l]).data() + kWind, dt);
+      step_wind_pack(disturbance_, d, rows, n, kWind, dt);
       publish(d, rows, n, x);
     });
   }

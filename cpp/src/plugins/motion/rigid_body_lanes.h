@@ -15,6 +15,12 @@ struct LaneVec3 {
   Lane x, y, z;
 };
 
+// State rows [first, first + 3) of the pack's agents (e.g. the wind) as a vector of lanes.
+inline LaneVec3 load_vec3(const Data& d, const int* rows, int first) {
+  const LaneState<3> v = load_pack<3>(d, rows, first);
+  return {v.col(0), v.col(1), v.col(2)};
+}
+
 // The body -> NED rotation matrix of unit quaternions (e0, e1, e2, e3), scalar first.
 struct LaneDcm {
   LaneDcm(const Lane& e0, const Lane& e1, const Lane& e2, const Lane& e3)
