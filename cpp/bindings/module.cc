@@ -222,9 +222,9 @@ py::tuple k_nearest(const py::array_t<double, py::array::c_style | py::array::fo
       for (size_t t = 0; t < grids.size(); ++t)
         if (static_cast<int>(t) != team.at(i)) nearest_in_pack<kObsAllies>(grids[t], p, &i, 1, range2, &e);
     } else {
-      query_grid(grids[team.at(i)], p, q, i, range2, k, a);
+      query_grid(grids[team.at(i)], q, i, range2, k, a);
       for (size_t t = 0; t < grids.size(); ++t)
-        if (static_cast<int>(t) != team.at(i)) query_grid(grids[t], p, q, i, range2, k, e);
+        if (static_cast<int>(t) != team.at(i)) query_grid(grids[t], q, i, range2, k, e);
     }
     for (int s = 0; s < k; ++s) {
       allies.mutable_at(i, s) = s < a.count ? a.idx[s] : -1;

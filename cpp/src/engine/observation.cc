@@ -51,7 +51,7 @@ void merge_nearest(const TeamGrid& g, const Data& d, const int* rows, int n, dou
     nearest_in_pack<K>(g, d.pos, rows, n, range2, best);
     return;
   }
-  for (int l = 0; l < n; ++l) query_grid(g, d.pos, d.pos.col(rows[l]), rows[l], range2, K, best[l]);
+  for (int l = 0; l < n; ++l) query_grid(g, d.pos.col(rows[l]), rows[l], range2, K, best[l]);
 }
 
 constexpr double kUnlimited = std::numeric_limits<double>::infinity();

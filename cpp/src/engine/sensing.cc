@@ -15,15 +15,9 @@ constexpr double kMinCell = 1e-3;  // m; keeps the cell edge positive when all a
 // About two agents per cell: fewer cells leave long lists, more cells leave many empty ones to visit.
 int target_cells(int n) { return std::max(1, n / 2); }
 
-// A query from outside a grid of up to this many agents (an enemy team across the arena) scans all
-// items (scan_all) instead of walking cells: growing the visited box along the grid's near face costs
-// more (base_attack's attackers query the 20 defenders in ~60 ns instead of ~140). From inside, walking
-// cells is faster. The answer is the same either way: `offer` keeps the k best under one total order.
-constexpr int kScanAll = 64;
-
 double gap(double v, double lo, double hi) { return v < lo ? lo - v : (v > hi ? v - hi : 0.0); }
 
-inline void offer(Neighbours& best, int k, int j, double d2) {
+void offer(Neighbours& best, int k, int j, double d2) {
   auto before = [&](int a) { return d2 < best.d2[a] || (d2 == best.d2[a] && j < best.idx[a]); };
   if (best.count == k && !before(k - 1)) return;
   int slot = best.count < k ? best.count++ : k - 1;
@@ -34,33 +28,6 @@ inline void offer(Neighbours& best, int k, int j, double d2) {
   }
   best.d2[slot] = d2;
   best.idx[slot] = j;
-}
-
-// query_grid for a small grid seen from outside: every item is a candidate. Offering each costs a
-// mispredicted branch whenever the best list improves, so a threshold comes first: the items split into
-// k groups (s, s + k, s + 2k, ...) whose k minima are k distinct candidates, so the k-th nearest is no
-// farther than the largest of them. Only the few items within it are offered.
-void scan_all(const TeamGrid& g, const Eigen::Vector3d& q, int exclude, double range2, int k, Neighbours& best) {
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  const int n = g.n_items;
-  double d2[kScanAll];
-  for (int s = 0; s < n; ++s) {
-    const double d = distance2(g, s, q);
-    d2[s] = g.items[s] == exclude || d > range2 ? kInf : d;
-  }
-  double threshold = kInf;
-  if (n >= k) {
-    double lowest[kMaxNeighbours];
-    for (int group = 0; group < k; ++group) lowest[group] = d2[group];
-    for (int s = k, group = 0; s < n; ++s) {
-      lowest[group] = std::min(lowest[group], d2[s]);
-      if (++group == k) group = 0;
-    }
-    threshold = 0.0;
-    for (int group = 0; group < k; ++group) threshold = std::max(threshold, lowest[group]);
-  }
-  for (int s = 0; s < n; ++s)
-    if (d2[s] <= threshold && d2[s] != kInf) offer(best, k, g.items[s], d2[s]);
 }
 
 void build_one(TeamGrid& g, const std::vector<int>& rows, const Eigen::Matrix3Xd& pos,
@@ -143,8 +110,7 @@ void build_grids(std::vector<TeamGrid>& grids, const std::vector<std::vector<int
   for (size_t t = 0; t < grids.size(); ++t) build_one(grids[t], team_rows[t], pos, alive);
 }
 
-void query_grid(const TeamGrid& g, const Eigen::Matrix3Xd& pos, const Eigen::Vector3d& q, int exclude,
-                double range2, int k, Neighbours& best) {
+void query_grid(const TeamGrid& g, const Eigen::Vector3d& q, int exclude, double range2, int k, Neighbours& best) {
   if (g.n_items == 0 || k <= 0) return;
   k = std::min(k, kMaxNeighbours);
   const double h = g.cell;
@@ -154,10 +120,6 @@ void query_grid(const TeamGrid& g, const Eigen::Matrix3Xd& pos, const Eigen::Vec
   // Horizontal distance from q to the grid's x and y spans: part of the bound for q outside the grid.
   const double gx = gap(q.x(), g.x0, g.x0 + g.nx * h), gy = gap(q.y(), g.y0, g.y0 + g.ny * h);
   if (gx * gx + gy * gy > range2) return;  // the whole grid is out of range
-  if (g.n_items <= kScanAll && (gx > 0.0 || gy > 0.0)) {
-    scan_all(g, q, exclude, range2, k, best);
-    return;
-  }
   auto visit = [&](int ix, int iy) {
     const int c = iy * g.nx + ix;
     if (g.start[c] == g.start[c + 1]) return;

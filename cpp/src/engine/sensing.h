@@ -42,8 +42,7 @@ void build_grids(std::vector<TeamGrid>& grids, const std::vector<std::vector<int
 
 // Merges the k nearest agents of `grid` to q (other than row `exclude`, within sqrt(range2)) into
 // `best`. Calling it for several grids with the same `best` gives the k nearest over their union.
-void query_grid(const TeamGrid& grid, const Eigen::Matrix3Xd& pos, const Eigen::Vector3d& q, int exclude,
-                double range2, int k, Neighbours& best);
+void query_grid(const TeamGrid& grid, const Eigen::Vector3d& q, int exclude, double range2, int k, Neighbours& best);
 
 // Up to this many agents a grid answers the sense stage's queries with nearest_in_pack.
 constexpr int kPackedMax = 64;
@@ -58,7 +57,7 @@ void nearest_in_pack(const TeamGrid& g, const Eigen::Matrix3Xd& pos, const int* 
 // Calls fn(j, d2) for every agent j of `grid` within `range` of q (3-D distance, d2 its square), in cell
 // order. Visits only the cells overlapping the square of half-width `range` around q.
 template <typename Fn>
-void for_each_within(const TeamGrid& g, const Eigen::Matrix3Xd& pos, const Eigen::Vector3d& q, double range, Fn&& fn) {
+void for_each_within(const TeamGrid& g, const Eigen::Vector3d& q, double range, Fn&& fn) {
   if (g.n_items == 0) return;
   const double h = g.cell;
   const double x_lo = (q.x() - range - g.x0) / h, x_hi = (q.x() + range - g.x0) / h;

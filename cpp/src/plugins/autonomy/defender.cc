@@ -93,7 +93,7 @@ class Defender final : public Autonomy {
   static int nearest_enemy(const Model& m, const Data& d, int i, double range2) {
     Neighbours best;
     for (size_t t = 0; t < m.teams.size(); ++t)
-      if (static_cast<int>(t) != m.agent_team[i]) query_grid(d.grids[t], d.pos, d.pos.col(i), i, range2, 1, best);
+      if (static_cast<int>(t) != m.agent_team[i]) query_grid(d.grids[t], d.pos.col(i), i, range2, 1, best);
     return best.count ? best.idx[0] : -1;
   }
 

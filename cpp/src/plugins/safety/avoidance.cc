@@ -62,7 +62,7 @@ class Avoidance final : public Safety {
   int nearest_neighbour(const Model& m, const Data& d, int i) const {
     Neighbours best;
     const double limit2 = avoid_distance_ * avoid_distance_;
-    for (const TeamGrid& grid : d.grids) query_grid(grid, d.pos, d.pos.col(i), i, limit2, 1, best);
+    for (const TeamGrid& grid : d.grids) query_grid(grid, d.pos.col(i), i, limit2, 1, best);
     return best.count ? best.idx[0] : -1;
   }
 

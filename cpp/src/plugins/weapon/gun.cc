@@ -86,7 +86,7 @@ class Gun final : public Weapon {
     double best2 = 0.0;
     for (size_t t = 0; t < m.teams.size(); ++t) {
       if (static_cast<int>(t) == team) continue;
-      for_each_within(d.grids[t], d.pos, p, range_, [&](int j, double r2) {
+      for_each_within(d.grids[t], p, range_, [&](int j, double r2) {
         if (!d.alive[j] || r2 <= 0.0) return;  // killed earlier in this weapon stage, or coincident
         if ((d.pos.col(j) - p).dot(nose) < cos_half_angle_ * std::sqrt(r2)) return;
         if (best < 0 || r2 < best2 || (r2 == best2 && j < best)) {
