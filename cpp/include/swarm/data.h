@@ -102,10 +102,6 @@ struct Data {
   std::vector<TeamGrid> grids;          // (n_team) spatial index, used when model.needs_sensing
   std::vector<PolicyBuffers> policy;    // (n_policy_net)
   std::vector<int> policy_col;          // (n) column of each agent in its policy's buffers, or -1
-  // (observed allies + enemies x n) this step's observed neighbours of each policy agent, nearest first
-  // (allies, then enemies): agent rows (-1 past the last) and squared distances.
-  Eigen::MatrixXi sensed_rows;
-  Eigen::MatrixXd sensed_d2;
 };
 
 Data make_data(const Model& model);

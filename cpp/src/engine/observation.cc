@@ -35,14 +35,6 @@ void put_base(float* out, const HeadingFrame& frame, const Eigen::Vector3d& base
   out[3] = static_cast<float>(rel.norm() * (1.0 / kObsBaseScale));
 }
 
-// Writes `best` into the agent's column of data.sensed_rows / sensed_d2 from slot `first` on.
-void store_sensed(Data& d, int row, int first, int k, const Neighbours& best) {
-  for (int s = 0; s < k; ++s) {
-    d.sensed_rows(first + s, row) = s < best.count ? best.idx[s] : -1;
-    d.sensed_d2(first + s, row) = s < best.count ? best.d2[s] : 0.0;
-  }
-}
-
 // Merges the K nearest agents of grid g into each observer's `best`: packed for a small grid, else one
 // cell walk per observer. The two give the same answer.
 template <int K>
@@ -54,58 +46,10 @@ void merge_nearest(const TeamGrid& g, const Data& d, const int* rows, int n, dou
   for (int l = 0; l < n; ++l) query_grid(g, d.pos.col(rows[l]), rows[l], range2, K, best[l]);
 }
 
-constexpr double kUnlimited = std::numeric_limits<double>::infinity();
-
-// The observed allies and enemies of every live agent of every policy-running group, eight agents
-// (one team, one sensor range) at a time.
-void sense_neighbours(const Model& m, Data& d) {
-  for (const Group& g : m.groups) {
-    if (g.policy < 0) continue;
-    const double range2 = g.sensor_range > 0 ? g.sensor_range * g.sensor_range : kUnlimited;
-    int rows[8];
-    int n = 0;
-    auto sense_pack = [&] {
-      Neighbours allies[8], enemies[8];
-      merge_nearest<kObsAllies>(d.grids[g.team], d, rows, n, range2, allies);
-      for (size_t t = 0; t < m.teams.size(); ++t)
-        if (static_cast<int>(t) != g.team) merge_nearest<kObsEnemies>(d.grids[t], d, rows, n, range2, enemies);
-      for (int l = 0; l < n; ++l) {
-        store_sensed(d, rows[l], 0, kObsAllies, allies[l]);
-        store_sensed(d, rows[l], kObsAllies, kObsEnemies, enemies[l]);
-      }
-      n = 0;
-    };
-    for (int i = g.begin; i < g.end; ++i) {
-      if (d.alive[i]) rows[n++] = i;
-      if (n == 8) sense_pack();
-    }
-    if (n > 0) sense_pack();
-  }
-}
-
-}  // namespace
-
-void make_sense_buffers(const Model& m, Data& d) {
-  d.policy_col.assign(m.n_agent, -1);
-  d.sensed_rows.setConstant(kObsAllies + kObsEnemies, m.n_agent, -1);
-  d.sensed_d2.setZero(kObsAllies + kObsEnemies, m.n_agent);
-  if (m.needs_sensing) init_grids(d.grids, m.team_rows);
-  d.policy.resize(m.policy_nets.size());
-  for (size_t p = 0; p < m.policy_nets.size(); ++p) {
-    const PolicyNet& net = m.policy_nets[p];
-    PolicyBuffers& b = d.policy[p];
-    const int rows = static_cast<int>(net.rows.size());
-    b.params = Eigen::Map<const Eigen::VectorXf>(net.init_params.data(), net.n_params);
-    b.obs.setZero(net.layers.front(), rows);
-    b.act.resize(net.layers.size() - 1);
-    for (size_t l = 1; l < net.layers.size(); ++l) b.act[l - 1].setZero(net.layers[l], rows);
-    b.live.assign(rows, -1);
-    b.heading.setZero(2, rows);
-    b.n_live = 0;
-  }
-}
-
-void observe(const Model& m, const Data& d, int row, float* out, double* heading) {
+// One agent's 102 observations into `out`, given its nearest allies and enemies; the cos and sin of its
+// yaw (the heading frame they are expressed in) into heading[0, 2).
+void observe(const Model& m, const Data& d, int row, const Neighbours& allies, const Neighbours& enemies,
+             float* out, double* heading) {
   const Eigen::Vector3d p = d.pos.col(row), v = d.vel.col(row);
   const double yaw = d.att(2, row);
   const HeadingFrame frame{std::cos(yaw), std::sin(yaw)};
@@ -128,21 +72,17 @@ void observe(const Model& m, const Data& d, int row, float* out, double* heading
     for (int k = 13; k < 17; ++k) out[k] = 0.0f;
   }
 
-  // The neighbours sense_neighbours found this step: allies, then enemies.
-  const int* sensed = d.sensed_rows.col(row).data();
-  const double* sensed_d2 = d.sensed_d2.col(row).data();
-
   // 17-66: allies, nearest first. Their attitude is absolute for roll and pitch, and yaw relative to
   // the observer's (wrapped), which is the heading-frame view of the same angle.
   for (int s = 0; s < kObsAllies; ++s) {
     float* slot = out + 17 + 10 * s;
-    const int j = sensed[s];
-    if (j < 0) {
+    if (s >= allies.count) {
       for (int k = 0; k < 10; ++k) slot[k] = 0.0f;
       continue;
     }
+    const int j = allies.idx[s];
     put3(slot, frame(d.pos.col(j) - p), 1.0 / kObsPosScale);
-    slot[3] = static_cast<float>(std::sqrt(sensed_d2[s]) * (1.0 / kObsPosScale));
+    slot[3] = static_cast<float>(std::sqrt(allies.d2[s]) * (1.0 / kObsPosScale));
     slot[4] = static_cast<float>(d.att(0, j) * kInvPi);
     slot[5] = static_cast<float>(d.att(1, j) * kInvPi);
     slot[6] = static_cast<float>(wrap_angle(d.att(2, j) - yaw) * kInvPi);
@@ -152,35 +92,79 @@ void observe(const Model& m, const Data& d, int row, float* out, double* heading
   // 67-101: enemies of every other team, merged into one nearest-first list.
   for (int s = 0; s < kObsEnemies; ++s) {
     float* slot = out + 67 + 7 * s;
-    const int j = sensed[kObsAllies + s];
-    if (j < 0) {
+    if (s >= enemies.count) {
       for (int k = 0; k < 7; ++k) slot[k] = 0.0f;
       continue;
     }
+    const int j = enemies.idx[s];
     put3(slot, frame(d.pos.col(j) - p), 1.0 / kObsPosScale);
-    slot[3] = static_cast<float>(std::sqrt(sensed_d2[kObsAllies + s]) * (1.0 / kObsPosScale));
+    slot[3] = static_cast<float>(std::sqrt(enemies.d2[s]) * (1.0 / kObsPosScale));
     put3(slot + 4, frame(d.vel.col(j) - v), 1.0 / kObsVelScale);
+  }
+}
+
+constexpr double kUnlimited = std::numeric_limits<double>::infinity();
+
+// The observations of every live agent of every policy-running group, into its policy column. The
+// neighbours are found eight agents (one team, one sensor range) at a time.
+void observe_all(const Model& m, Data& d) {
+  for (const Group& g : m.groups) {
+    if (g.policy < 0) continue;
+    PolicyBuffers& b = d.policy[g.policy];
+    const double range2 = g.sensor_range > 0 ? g.sensor_range * g.sensor_range : kUnlimited;
+    int rows[8];
+    int n = 0;
+    auto observe_pack = [&] {
+      Neighbours allies[8], enemies[8];
+      merge_nearest<kObsAllies>(d.grids[g.team], d, rows, n, range2, allies);
+      for (size_t t = 0; t < m.teams.size(); ++t)
+        if (static_cast<int>(t) != g.team) merge_nearest<kObsEnemies>(d.grids[t], d, rows, n, range2, enemies);
+      for (int l = 0; l < n; ++l) {
+        const int col = d.policy_col[rows[l]];
+        observe(m, d, rows[l], allies[l], enemies[l], b.obs.col(col).data(), b.heading.col(col).data());
+      }
+      n = 0;
+    };
+    for (int i = g.begin; i < g.end; ++i) {
+      if (d.alive[i]) rows[n++] = i;
+      if (n == 8) observe_pack();
+    }
+    if (n > 0) observe_pack();
+  }
+}
+
+}  // namespace
+
+void make_sense_buffers(const Model& m, Data& d) {
+  d.policy_col.assign(m.n_agent, -1);
+  if (m.needs_sensing) init_grids(d.grids, m.team_rows);
+  d.policy.resize(m.policy_nets.size());
+  for (size_t p = 0; p < m.policy_nets.size(); ++p) {
+    const PolicyNet& net = m.policy_nets[p];
+    PolicyBuffers& b = d.policy[p];
+    const int rows = static_cast<int>(net.rows.size());
+    b.params = Eigen::Map<const Eigen::VectorXf>(net.init_params.data(), net.n_params);
+    b.obs.setZero(net.layers.front(), rows);
+    b.act.resize(net.layers.size() - 1);
+    for (size_t l = 1; l < net.layers.size(); ++l) b.act[l - 1].setZero(net.layers[l], rows);
+    b.live.assign(rows, -1);
+    b.heading.setZero(2, rows);
+    b.n_live = 0;
   }
 }
 
 void sense_stage(const Model& m, Data& d) {
   if (!m.needs_sensing) return;
   build_grids(d.grids, m.team_rows, d.pos, d.alive);
-  sense_neighbours(m, d);
   for (size_t p = 0; p < m.policy_nets.size(); ++p) {
     PolicyBuffers& b = d.policy[p];
     b.n_live = 0;
     for (int row : m.policy_nets[p].rows) {
-      if (!d.alive[row]) {
-        d.policy_col[row] = -1;
-        continue;
-      }
-      const int col = b.n_live++;
-      b.live[col] = row;
-      d.policy_col[row] = col;
-      observe(m, d, row, b.obs.col(col).data(), b.heading.col(col).data());
+      d.policy_col[row] = d.alive[row] ? b.n_live : -1;
+      if (d.alive[row]) b.live[b.n_live++] = row;
     }
   }
+  observe_all(m, d);
 }
 
 }  // namespace swarm

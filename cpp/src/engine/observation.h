@@ -33,8 +33,4 @@ void make_sense_buffers(const Model& model, Data& data);
 // data.policy_col and each policy's live list. Does nothing when no group runs a policy.
 void sense_stage(const Model& model, Data& data);
 
-// One agent's 102 observations into `out`, and the cos and sin of its yaw (the heading frame they are
-// expressed in) into heading[0, 2); needs this step's data.sensed_rows / sensed_d2 (sense_stage).
-void observe(const Model& model, const Data& data, int row, float* out, double* heading);
-
 }  // namespace swarm
