@@ -1,5 +1,5 @@
-"""The motion models' own atan2, asin and cos(2 pi u) (cpp/src/plugins/motion/lane_math.h), which they
-evaluate on SIMD lanes, are accurate to a few ulp over their whole domains. References are computed in
+"""The engine's own atan2, asin and cos(2 pi u) (cpp/src/engine/fast_math.h, run on SIMD lanes by
+cpp/src/plugins/motion/lane_math.h) are accurate to a few ulp over their whole domains. References are computed in
 numpy's long double (80-bit on x86), so their own rounding does not count against the kernels."""
 
 import numpy as np

@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/fast_math.h"
 #include "engine/math.h"
 #include "engine/observation.h"
-#include "plugins/motion/lane_math.h"
 #include "swarm/data.h"
 #include "swarm/registry.h"
 

@@ -12,10 +12,10 @@
 // Controls are written in the motion model's units: throttle [0, 1], surfaces in rad, Beard signs.
 #include <cmath>
 
+#include "engine/fast_math.h"
 #include "engine/math.h"
 #include "engine/pid.h"
 #include "plugins/motion/fixed_wing_6dof.h"
-#include "plugins/motion/lane_math.h"
 #include "swarm/data.h"
 #include "swarm/registry.h"
 

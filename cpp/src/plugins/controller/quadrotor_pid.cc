@@ -10,9 +10,9 @@
 // should change it here too, as for any model-based controller.
 #include <cmath>
 
+#include "engine/fast_math.h"
 #include "engine/math.h"
 #include "engine/pid.h"
-#include "plugins/motion/lane_math.h"
 #include "plugins/motion/quadrotor.h"
 #include "plugins/motion/rigid_body.h"
 #include "swarm/data.h"

@@ -1,50 +1,14 @@
-// Inverse trigonometry on lanes. Eigen 3.4 vectorizes exp and sqrt for doubles but not atan2 or asin,
-// and a scalar libm call per lane would undo the packing, so they are computed here from arithmetic and
-// ternaries only, one loop over the lanes that the compiler vectorizes.
-//
-// atan2 (within 4 ulp of the exact angle, asin within 6, cos within 3e-16; tests/physics/test_lane_math.py):
-//  1. Octant: with hi = max(|x|, |y|), lo = min(|x|, |y|), the angle a = atan(lo / hi) is in [0, pi/4].
-//  2. Sector: a is within pi/24 of the nearest centre c_k = k pi/12 (k = 0..3), and
-//     atan(lo / hi) = c_k + atan(t), t = (lo - tan(c_k) hi) / (hi + tan(c_k) lo), |t| <= tan(pi/24).
-//     One division, since the octant's lo / hi is folded into t.
-//  3. Series: atan(t) = t (1 - t^2/3 + t^4/5 - ...); with t^2 <= 0.01734, nine terms leave a relative
-//     truncation error below 1e-17.
-//  4. Unfold the octant and quadrant by symmetry.
-// atan2(0, 0) is 0 (t's denominator is then replaced by 1), and y = -0 is treated as +0 (atan2(-0, -1)
-// gives +pi).
+// Inverse trigonometry and cos(2 pi u) on lanes. Eigen 3.4 vectorizes exp and sqrt for doubles but not
+// atan2, asin or cos, and a libm call per lane would undo the packing, so each lane runs the branch-free
+// kernels of engine/fast_math.h, in one loop over the lanes that the compiler vectorizes. Accuracy
+// (tests/physics/test_lane_math.py): atan2 within 4 ulp of the exact angle, asin within 6, cos within
+// 3e-16.
 #pragma once
 
-#include <cmath>
-
+#include "engine/fast_math.h"
 #include "plugins/motion/lanes.h"
 
 namespace swarm {
-
-// One lane of lane_atan2, branch-free (ternaries only) so that the loop over lanes vectorizes.
-inline double atan2_kernel(double y, double x) {
-  constexpr double kPiHalf = 1.57079632679489661923, kPiFull = 3.14159265358979323846;
-  // Sector boundaries tan(pi/24), tan(3 pi/24), tan(5 pi/24); centres k pi/12 and their tangents.
-  constexpr double kB1 = 0.131652497587395853, kB2 = 0.414213562373095049, kB3 = 0.767326987978960343;
-  constexpr double kC1 = 0.261799387799149437, kC2 = 0.523598775598298873, kC3 = 0.785398163397448310;
-  constexpr double kT1 = 0.267949192431122706, kT2 = 0.577350269189625765;
-  const double ax = std::fabs(x), ay = std::fabs(y);
-  const double hi = ax > ay ? ax : ay, lo = ax > ay ? ay : ax;
-  const bool s1 = lo > kB1 * hi, s2 = lo > kB2 * hi, s3 = lo > kB3 * hi;
-  const double tan_c = s3 ? 1.0 : s2 ? kT2 : s1 ? kT1 : 0.0;
-  const double centre = s3 ? kC3 : s2 ? kC2 : s1 ? kC1 : 0.0;
-  const double den = hi + tan_c * lo;
-  const double t = (lo - tan_c * hi) / (den > 0.0 ? den : 1.0);
-  // The series in z = t^2 by Estrin's scheme (pairs, then pairs of pairs): a dependency chain of 5
-  // multiply-adds instead of Horner's 9, which is most of this function's latency.
-  const double z = t * t, z2 = z * z, z4 = z2 * z2;
-  const double p01 = 1.0 + z * (-1.0 / 3), p23 = 1.0 / 5 + z * (-1.0 / 7);
-  const double p45 = 1.0 / 9 + z * (-1.0 / 11), p67 = 1.0 / 13 + z * (-1.0 / 15);
-  const double series = (p01 + z2 * p23) + z4 * ((p45 + z2 * p67) + z4 * (1.0 / 17));
-  double a = centre + t * series;
-  a = ay > ax ? kPiHalf - a : a;
-  a = x < 0.0 ? kPiFull - a : a;
-  return y < 0.0 ? -a : a;
-}
 
 inline Lane lane_atan2(const Lane& y, const Lane& x) {
   Lane a;
@@ -57,30 +21,6 @@ inline Lane lane_atan2(const Lane& y, const Lane& x) {
 inline Lane lane_asin(const Lane& s) {
   const Lane c = s.max(-1.0).min(1.0);
   return lane_atan2(c, ((1.0 - c) * (1.0 + c)).sqrt());
-}
-
-// One lane of lane_cos_2pi, branch-free. For u in [0, 1) the reduction is exact: v = u - round(u) in
-// [-1/2, 1/2) and w = v - q/4 with q = round(4 v) are exact in binary floating point, leaving cos or sin
-// of 2 pi w with |2 pi w| <= pi/4, where the Taylor series below stop at a term below 1e-17. (Rounding
-// is done by comparisons: std::floor would keep the loop from vectorizing.)
-inline double cos_2pi_kernel(double u) {
-  constexpr double kTwoPi = 6.283185307179586477;
-  const double v = u >= 0.5 ? u - 1.0 : u;
-  const double v4 = 4.0 * v;
-  const double q =
-      (v4 >= 1.5 ? 1.0 : 0.0) + (v4 >= 0.5 ? 1.0 : 0.0) + (v4 >= -0.5 ? 1.0 : 0.0) + (v4 >= -1.5 ? 1.0 : 0.0) - 2.0;
-  const double t = kTwoPi * (v - 0.25 * q);
-  const double z = t * t;
-  // Taylor series with the constants 1/n!, n = 2 .. 17, by Horner's rule in z = t^2.
-  const double cos_t =
-      1.0 - z * (1.0 / 2 - z * (1.0 / 24 - z * (1.0 / 720 - z * (1.0 / 40320 - z * (1.0 / 3628800 -
-      z * (1.0 / 479001600 - z * (1.0 / 87178291200 - z * (1.0 / 20922789888000))))))));
-  const double sin_t =
-      t * (1.0 - z * (1.0 / 6 - z * (1.0 / 120 - z * (1.0 / 5040 - z * (1.0 / 362880 - z * (1.0 / 39916800 -
-      z * (1.0 / 6227020800 - z * (1.0 / 1307674368000 - z * (1.0 / 355687428096000)))))))));
-  // cos(t + q pi/2): q = 0: cos t; q = +-1: -+sin t; q = +-2: -cos t.
-  const double base = std::fabs(q) == 1.0 ? sin_t : cos_t;
-  return q >= 1.0 || q <= -2.0 ? -base : base;
 }
 
 // cos(2 pi u) for u in [0, 1).
