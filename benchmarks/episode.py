@@ -1,7 +1,8 @@
 """Seconds per base_attack episode on one core, split by stage, against the floor of a bare batched MLP
 forward of the same total size; and the cost per agent-step, without the MLP, as the swarm grows.
 
-    .venv/bin/python benchmarks/episode.py [--mission missions/base_attack.xml] [--repeats 3] [--json]
+    .venv/bin/python benchmarks/episode.py [--mission missions/base_attack.xml] [-O key.path=value ...]
+        [--repeats 3] [--json]
 
 Targets (the combat issue): the whole episode costs at most 1.5x the floor, and without the MLP the cost
 per agent-step grows by at most 1.5x from 100 to 2,000 agents per team.
@@ -14,10 +15,10 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 
 import numpy as np
 
+from swarm.errors import MissionError
 from swarm.mission import load_mission
 from swarm.sim import Simulator
 
@@ -29,8 +30,8 @@ def best_of(repeats: int, run):
     return min(results, key=lambda r: r.wall_time)
 
 
-def episode_figures(mission: str, repeats: int) -> dict:
-    sim = Simulator(load_mission(mission))
+def episode_figures(mission: str, overrides: list[str], repeats: int) -> dict:
+    sim = Simulator(load_mission(mission, overrides))
     (name, info), = list(sim.policies.items())[:1]
     params = np.asarray(sim.initial_params(name), dtype=np.float32)
     # Timed as training runs it, without recording; the same episode (same seed) is then recorded once
@@ -45,18 +46,18 @@ def episode_figures(mission: str, repeats: int) -> dict:
             "mean_policy_batch": mean_batch, "episode_over_floor": result.wall_time / floor}
 
 
-def scaling_figures(mission: str, repeats: int) -> dict:
-    base = load_mission(mission)
+def scaling_figures(mission: str, overrides: list[str], repeats: int) -> dict:
+    base = load_mission(mission, overrides)
     counts = {e.team: e.count for e in base.entities}
     out = {}
     for n in TEAM_SIZES:
-        overrides = ["run.duration=20"]
+        sized = overrides + ["run.duration=20"]
         for i, entity in enumerate(base.entities):
             stretch = n / counts[entity.team]
             lo, hi = entity.spawn.y
             middle, half = (lo + hi) / 2, (hi - lo) / 2 * stretch
-            overrides += [f"entities.{i}.count={n}", f"entities.{i}.spawn.y=[{middle - half},{middle + half}]"]
-        sim = Simulator(load_mission(mission, overrides))
+            sized += [f"entities.{i}.count={n}", f"entities.{i}.spawn.y=[{middle - half},{middle + half}]"]
+        sim = Simulator(load_mission(mission, sized))
         result = best_of(repeats, lambda: sim.run(profile=True))
         agent_steps = int(sim.run(record=True).replay["alive"][:-1].sum())
         without_mlp = result.wall_time - result.stage_seconds["policy"]
@@ -69,11 +70,16 @@ def scaling_figures(mission: str, repeats: int) -> dict:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--mission", default="missions/base_attack.xml")
+    parser.add_argument("-O", "--override", action="append", default=[], metavar="KEY.PATH=VALUE",
+                        help="mission override, as for swarm-run (repeatable)")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
-    episode = episode_figures(args.mission, args.repeats)
-    scaling = scaling_figures(args.mission, max(1, args.repeats - 1))
+    try:
+        episode = episode_figures(args.mission, args.override, args.repeats)
+        scaling = scaling_figures(args.mission, args.override, max(1, args.repeats - 1))
+    except MissionError as error:
+        parser.exit(2, f"error: {error}\n")
     growth = scaling[TEAM_SIZES[-1]]["us_per_agent_step_without_mlp"] / scaling[TEAM_SIZES[0]]["us_per_agent_step_without_mlp"]
     if args.json:
         print(json.dumps({"episode": episode, "scaling": scaling, "growth_without_mlp": growth}))
