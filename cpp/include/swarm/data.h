@@ -58,6 +58,7 @@ struct TeamGrid {
   std::vector<int> start;          // (max_cells + 1) first index into items of each cell
   std::vector<int> items;          // (team size) agent rows, grouped by cell, ascending within a cell
   Eigen::MatrixX3d item_pos;       // (team size x 3) position of each item, in items' order: x, y, z columns
+  Eigen::MatrixX4d by_row;         // (team size x 4) the live members in ascending row order: x, y, z, row
   std::vector<int> cell_of;        // (team size) scratch: cell of each live member
 };
 

@@ -37,6 +37,7 @@ void build_one(TeamGrid& g, const std::vector<int>& rows, const Eigen::Matrix3Xd
   for (int r : rows) {
     if (!alive[r]) continue;
     const double x = pos(0, r), y = pos(1, r);
+    g.by_row.row(n) << x, y, pos(2, r), r;
     if (n == 0) {
       lo_x = hi_x = x;
       lo_y = hi_y = y;
@@ -101,6 +102,7 @@ void init_grids(std::vector<TeamGrid>& grids, const std::vector<std::vector<int>
     g.start.assign(g.max_cells + 1, 0);
     g.items.assign(n, 0);
     g.item_pos.setZero(n, 3);
+    g.by_row.setZero(n, 4);
     g.cell_of.assign(n, 0);
   }
 }
@@ -186,52 +188,58 @@ void query_grid(const TeamGrid& g, const Eigen::Vector3d& q, int exclude, double
 // vectorized select.
 typedef double Doubles8 __attribute__((vector_size(64)));
 
-// nearest_in_pack: the observers are the lanes of one vector. Each item's distance to all eight is
+// nearest_in_pack: the observers are the lanes of one vector. Each member's distance to all eight is
 // computed together and inserted into each lane's sorted list by selects, so no branch depends on the
 // data. query_grid's cell walk mispredicts whenever positions change, which in an episode is every step;
 // for a small grid this branch-free linear pass is faster (base_attack's sense stage: 0.035 -> 0.027 s).
 // The answer is the same: the same distances to the bit (distance2's formula; this file is compiled
-// without contraction into FMAs, see CMakeLists.txt) and the same order (distance, then row).
+// without contraction into FMAs, see CMakeLists.txt) and the same order (distance, then row). The
+// members are scanned in ascending row order, so a later one goes before an entry only when strictly
+// nearer: one comparison per slot instead of the (distance, row) pair.
 template <int K>
 void nearest_in_pack(const TeamGrid& g, const Eigen::Matrix3Xd& pos, const int* rows, int n, double range2,
                      Neighbours* best) {
   static_assert(K >= 1 && K <= kMaxNeighbours, "K nearest");
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const Doubles8 inf = Doubles8{} + kInf, limit = Doubles8{} + range2;
-  // Per lane: the observer, and its list (distance, row as a double), nearest first, inf when empty.
+  // Per lane: the observer, and its list of this grid's nearest (distance, row as a double), nearest
+  // first, inf when empty.
   Doubles8 qx, qy, qz, self, dist[K], row[K];
   for (int l = 0; l < 8; ++l) {
     const int i = rows[l < n ? l : n - 1];
     qx[l] = pos(0, i), qy[l] = pos(1, i), qz[l] = pos(2, i), self[l] = i;
-    for (int s = 0; s < K; ++s) {
-      const bool held = l < n && s < best[l < n ? l : 0].count;
-      dist[s][l] = held ? best[l].d2[s] : kInf;
-      row[s][l] = held ? best[l].idx[s] : kInf;
-    }
   }
+  for (int s = 0; s < K; ++s) dist[s] = row[s] = inf;
+  const double *mx = g.by_row.col(0).data(), *my = g.by_row.col(1).data(), *mz = g.by_row.col(2).data(),
+               *mr = g.by_row.col(3).data();
   for (int s = 0; s < g.n_items; ++s) {
-    const Doubles8 r = Doubles8{} + static_cast<double>(g.items[s]);
-    const Doubles8 dx = g.item_pos(s, 0) - qx, dy = g.item_pos(s, 1) - qy, dz = g.item_pos(s, 2) - qz;
+    const Doubles8 r = Doubles8{} + mr[s];
+    const Doubles8 dx = mx[s] - qx, dy = my[s] - qy, dz = mz[s] - qz;
     const Doubles8 d = dx * dx + dy * dy + dz * dz;  // distance2's formula
     const Doubles8 cand = (r == self) | (d > limit) ? inf : d;
-    // Insertion: slot k takes slot k-1's entry if the candidate goes before that, else the candidate if
-    // it goes before slot k's, else keeps its own. Updating from the last slot up reads only old entries.
-    for (int k = K - 1; k >= 0; --k) {
-      const auto before_k = (cand < dist[k]) | ((cand == dist[k]) & (r < row[k]));
-      dist[k] = before_k ? cand : dist[k];
-      row[k] = before_k ? r : row[k];
-      if (k == 0) break;
-      const auto before_prev = (cand < dist[k - 1]) | ((cand == dist[k - 1]) & (r < row[k - 1]));
-      dist[k] = before_prev ? dist[k - 1] : dist[k];
-      row[k] = before_prev ? row[k - 1] : row[k];
+    // Slot k takes slot k-1's entry if the candidate goes before that, else the candidate if it goes
+    // before slot k's, else keeps its own. Updating from the last slot up reads only old entries.
+    for (int k = K - 1; k > 0; --k) {
+      const auto before_k = cand < dist[k], before_prev = cand < dist[k - 1];
+      dist[k] = before_prev ? dist[k - 1] : before_k ? cand : dist[k];
+      row[k] = before_prev ? row[k - 1] : before_k ? r : row[k];
     }
+    const auto first = cand < dist[0];
+    dist[0] = first ? cand : dist[0];
+    row[0] = first ? r : row[0];
   }
+  // Into each observer's list: copied when it is empty (the first grid merged), else merged in order.
   for (int l = 0; l < n; ++l) {
     Neighbours& b = best[l];
-    b.count = 0;
-    for (int s = 0; s < K && dist[s][l] != kInf; ++s, ++b.count) {
-      b.d2[s] = dist[s][l];
-      b.idx[s] = static_cast<int>(row[s][l]);
+    const bool fresh = b.count == 0;
+    for (int s = 0; s < K && dist[s][l] != kInf; ++s) {
+      if (fresh) {
+        b.d2[s] = dist[s][l];
+        b.idx[s] = static_cast<int>(row[s][l]);
+        ++b.count;
+      } else {
+        offer(b, K, static_cast<int>(row[s][l]), dist[s][l]);
+      }
     }
   }
 }
