@@ -62,6 +62,15 @@ struct TeamGrid {
   std::vector<int> cell_of;        // (team size) scratch: cell of each live member
 };
 
+// The mid-air sort-and-sweep's order (engine/sweep.h): the live agents sorted along one axis at the
+// last step, which is nearly this step's order; and each agent's interval on that axis this step.
+struct SweepOrder {
+  std::vector<int> order;       // (n) agent rows; the first `count` are valid
+  int count = 0;
+  int axis = -1;                // the axis `order` was sorted along; -1 before the first sort
+  std::vector<double> lo, hi;   // (n) interval of each agent's path this step, by row
+};
+
 // One policy network's per-step buffers: observations of its live agents and every layer's output.
 struct PolicyBuffers {
   Eigen::VectorXf params;            // (n_params) the episode's parameters, SPEC §5 layout
@@ -97,7 +106,7 @@ struct Data {
   std::vector<Rng> agent_rng;  // (n) one stream per agent, keyed by (group, index in group)
   std::vector<Event> events;   // this step's events; capacity reserved by make_data
   std::vector<TeamStats> stats;  // (n_team) running totals
-  std::vector<int> scratch_index;  // (n) work space for broadphase sorts
+  SweepOrder sweep;                // the mid-air broadphase's order, kept from step to step
   bool profile = false;            // accumulate stage_seconds in step()
   double stage_seconds[kStageCount] = {};
   std::vector<TeamGrid> grids;          // (n_team) spatial index, used when model.needs_sensing

@@ -30,7 +30,9 @@ Data make_data(const Model& m) {
   // that keeps push_back inside step() free of allocation.
   d.events.reserve(4 * static_cast<size_t>(n) + 16);
   d.stats.assign(m.teams.size(), TeamStats{});
-  d.scratch_index.assign(n, 0);
+  d.sweep.order.assign(n, 0);
+  d.sweep.lo.assign(n, 0.0);
+  d.sweep.hi.assign(n, 0.0);
   make_sense_buffers(m, d);
   return d;
 }

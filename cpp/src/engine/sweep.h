@@ -28,21 +28,49 @@ inline int sweep_axis(const Model& m, const Data& d) {
 
 // The mid-air sort-and-sweep: live agents sorted by lo(i, axis) (ties by row), and for each agent `a` the
 // later ones whose lo does not pass hi(a, axis) are candidates. collide(a, b) decides a candidate pair;
-// a hit records the mid-air collision (both die) and moves on to the next `a`. Uses data.scratch_index
-// and sorts in place: nothing is allocated.
+// a hit records the mid-air collision (both die) and moves on to the next `a`. The sorted order is
+// unique, so it does not depend on where the sort starts: it starts from the last step's order
+// (data.sweep), which agents move little against, and an insertion sort then takes about linear time.
+// Nothing is allocated.
 template <typename Lo, typename Hi, typename Collide>
 void sweep_midair(const Model& m, Data& d, bool same_team, Lo lo, Hi hi, Collide collide) {
-  auto& order = d.scratch_index;
-  int count = 0;
-  for (int i = 0; i < m.n_agent; ++i)
-    if (d.alive[i]) order[count++] = i;
+  SweepOrder& s = d.sweep;
+  auto& order = s.order;
   const int ax = sweep_axis(m, d);
-  std::sort(order.begin(), order.begin() + count,
-            [&](int a, int b) { return lo(a, ax) < lo(b, ax) || (lo(a, ax) == lo(b, ax) && a < b); });
+  // The last order less the agents that died since. If it is not all the live agents (a new episode),
+  // they start in row order.
+  int count = 0, live = 0;
+  for (int u = 0; u < s.count; ++u)
+    if (d.alive[order[u]]) order[count++] = order[u];
+  for (int i = 0; i < m.n_agent; ++i) live += d.alive[i];
+  const bool fresh = count != live || ax != s.axis;
+  if (count != live) {
+    count = 0;
+    for (int i = 0; i < m.n_agent; ++i)
+      if (d.alive[i]) order[count++] = i;
+  }
+  for (int u = 0; u < count; ++u) {
+    const int i = order[u];
+    s.lo[i] = lo(i, ax);
+    s.hi[i] = hi(i, ax);
+  }
+  auto before = [&](int a, int b) { return s.lo[a] < s.lo[b] || (s.lo[a] == s.lo[b] && a < b); };
+  if (fresh) {
+    std::sort(order.begin(), order.begin() + count, before);
+  } else {
+    for (int u = 1; u < count; ++u) {
+      const int a = order[u];
+      int v = u;
+      for (; v > 0 && before(a, order[v - 1]); --v) order[v] = order[v - 1];
+      order[v] = a;
+    }
+  }
+  s.count = count;
+  s.axis = ax;
   for (int u = 0; u < count; ++u) {
     const int a = order[u];
     if (!d.alive[a]) continue;
-    for (int v = u + 1; v < count && lo(order[v], ax) <= hi(a, ax); ++v) {
+    for (int v = u + 1; v < count && s.lo[order[v]] <= s.hi[a]; ++v) {
       const int b = order[v];
       if (!d.alive[b]) continue;
       if (!same_team && m.agent_team[a] == m.agent_team[b]) continue;

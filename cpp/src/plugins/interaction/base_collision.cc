@@ -1,5 +1,7 @@
 // `base_collision`: an agent whose path enters an enemy base sphere scores a base hit for its team and
 // dies (SPEC §9). Entering the own base does nothing.
+#include <algorithm>
+
 #include "engine/geometry.h"
 #include "swarm/data.h"
 #include "swarm/engine.h"
@@ -7,6 +9,14 @@
 
 namespace swarm {
 namespace {
+
+// Whether the box around the segment a0-a1, grown by r, holds c: a test by comparisons alone that
+// passes every segment within r of c, so segment_distance runs only for the few near a base.
+bool box_reaches(const Eigen::Vector3d& a0, const Eigen::Vector3d& a1, const Eigen::Vector3d& c, double r) {
+  for (int k = 0; k < 3; ++k)
+    if (c[k] < std::min(a0[k], a1[k]) - r || c[k] > std::max(a0[k], a1[k]) + r) return false;
+  return true;
+}
 
 class BaseCollision final : public Interaction {
  public:
@@ -19,6 +29,7 @@ class BaseCollision final : public Interaction {
       for (int t = 0; t < n_team; ++t) {
         if (t == m.agent_team[i]) continue;
         const Team& team = m.teams[t];
+        if (!box_reaches(d.prev_pos.col(i), d.pos.col(i), team.base, team.base_radius)) continue;
         if (segment_distance(d.prev_pos.col(i), d.pos.col(i), team.base) <= team.base_radius) {
           record_base_hit(m, d, i, t);
           break;

@@ -80,7 +80,9 @@ class Gun final : public Weapon {
   // spatial index the engine rebuilt after motion: the cost per shooter is the enemies within range.
   int find_target(const Model& m, const Data& d, int i, double& best_distance) const {
     const Eigen::Vector3d p = d.pos.col(i);
-    const Eigen::Vector3d nose = nose_direction(d.att(0, i), d.att(1, i), d.att(2, i));
+    // The nose (a sincos of pitch and of yaw) only once an enemy is in range, which most steps none is.
+    Eigen::Vector3d nose;
+    bool have_nose = false;
     const int team = m.agent_team[i];
     int best = -1;
     double best2 = 0.0;
@@ -88,6 +90,7 @@ class Gun final : public Weapon {
       if (static_cast<int>(t) == team) continue;
       for_each_within(d.grids[t], p, range_, [&](int j, double r2) {
         if (!d.alive[j] || r2 <= 0.0) return;  // killed earlier in this weapon stage, or coincident
+        if (!have_nose) nose = nose_direction(d.att(0, i), d.att(1, i), d.att(2, i)), have_nose = true;
         if ((d.pos.col(j) - p).dot(nose) < cos_half_angle_ * std::sqrt(r2)) return;
         if (best < 0 || r2 < best2 || (r2 == best2 && j < best)) {
           best = j;
