@@ -155,7 +155,7 @@ void make_sense_buffers(const Model& m, Data& d) {
 
 void sense_stage(const Model& m, Data& d) {
   if (!m.needs_sensing) return;
-  build_grids(d.grids, m.team_rows, d.pos, d.alive);
+  refresh_grids(m, d);
   for (size_t p = 0; p < m.policy_nets.size(); ++p) {
     PolicyBuffers& b = d.policy[p];
     b.n_live = 0;

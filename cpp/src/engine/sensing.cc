@@ -112,6 +112,13 @@ void build_grids(std::vector<TeamGrid>& grids, const std::vector<std::vector<int
   for (size_t t = 0; t < grids.size(); ++t) build_one(grids[t], team_rows[t], pos, alive);
 }
 
+void refresh_grids(const Model& m, Data& d) {
+  if (d.grids_steps == d.steps && d.grids_removals == d.removals) return;
+  build_grids(d.grids, m.team_rows, d.pos, d.alive);
+  d.grids_steps = d.steps;
+  d.grids_removals = d.removals;
+}
+
 void query_grid(const TeamGrid& g, const Eigen::Vector3d& q, int exclude, double range2, int k, Neighbours& best) {
   if (g.n_items == 0 || k <= 0) return;
   k = std::min(k, kMaxNeighbours);

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "swarm/data.h"
+#include "swarm/model.h"
 
 namespace swarm {
 
@@ -39,6 +40,11 @@ void init_grids(std::vector<TeamGrid>& grids, const std::vector<std::vector<int>
 // Rebuilds every team's grid from the live agents; allocates nothing.
 void build_grids(std::vector<TeamGrid>& grids, const std::vector<std::vector<int>>& team_rows,
                  const Eigen::Matrix3Xd& pos, const std::vector<uint8_t>& alive);
+
+// Rebuilds the grids unless they already index the current positions and live agents. The weapon
+// stage builds them after motion; the next step's sense stage finds the same positions, and reuses them
+// unless an agent has been removed since (most steps none is).
+void refresh_grids(const Model& m, Data& d);
 
 // Merges the k nearest agents of `grid` to q (other than row `exclude`, within sqrt(range2)) into
 // `best`. Calling it for several grids with the same `best` gives the k nearest over their union.

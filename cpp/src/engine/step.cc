@@ -25,8 +25,8 @@ void weapon_stage(const Model& m, Data& d) {
   for (const Group& g : m.groups) armed = armed || g.weapon;
   if (!armed) return;
   // Guns aim at where agents are after this step's motion, so the index built by the sense stage is
-  // rebuilt here (O(n)).
-  if (m.needs_sensing) build_grids(d.grids, m.team_rows, d.pos, d.alive);
+  // rebuilt here (O(n)); the next step's sense stage reuses it (refresh_grids).
+  if (m.needs_sensing) refresh_grids(m, d);
   for (const Group& g : m.groups)
     if (g.weapon) g.weapon->fire(m, d, g.begin, g.end);
 }
