@@ -34,7 +34,7 @@ class QuadrotorPid final : public Controller {
         att_(loop_gains(p, "att", 1e300, true)),
         yaw_(loop_gains(p, "yaw", 1e300, true)),
         pos_kp_(p.get("pos_kp")), alt_kp_(p.get("alt_kp")), max_speed_(p.get("max_speed")),
-        max_climb_(p.get("max_climb")), max_tilt_(deg2rad(p.get("max_tilt_deg"))),
+        max_climb_(p.get("max_climb")), tan_max_tilt_(std::tan(deg2rad(p.get("max_tilt_deg")))),
         max_yaw_accel_(p.get("max_yaw_accel")), brake_accel_(p.get("brake_accel")), yaw_radius_(p.get("yaw_radius")),
         frame_(p) {}
 
@@ -81,7 +81,7 @@ class QuadrotorPid final : public Controller {
                        pid_step(vel_z_, loop(kVelZ), v_des.z(), vel.z(), dt));
       Vec3 force = frame_.mass * (accel + Vec3(0.0, 0.0, kGravity)) + 0.5 * frame_.c_d * vel.norm() * vel;
       force.z() = std::max(force.z(), 0.2 * frame_.mass * kGravity);  // never ask to fly inverted
-      const double f_xy = force.head<2>().norm(), f_xy_max = force.z() * std::tan(max_tilt_);
+      const double f_xy = force.head<2>().norm(), f_xy_max = force.z() * tan_max_tilt_;
       if (f_xy > f_xy_max) force.head<2>() *= f_xy_max / f_xy;
 
       // Thrust vector -> published roll (+ = left side down) and pitch (+ = nose up) in the yaw frame.
@@ -124,7 +124,7 @@ class QuadrotorPid final : public Controller {
   }
 
   PidGains vel_xy_, vel_z_, att_, yaw_;
-  double pos_kp_, alt_kp_, max_speed_, max_climb_, max_tilt_, max_yaw_accel_, brake_accel_, yaw_radius_;
+  double pos_kp_, alt_kp_, max_speed_, max_climb_, tan_max_tilt_, max_yaw_accel_, brake_accel_, yaw_radius_;
   Airframe frame_;  // must equal the motion model's: the mixer inverts its rotor model
 };
 
