@@ -32,6 +32,9 @@ add_library(swarm_engine STATIC ${SWARM_ENGINE_SOURCES})
 # contraction into FMAs both round the same way, so the two give the same neighbours to the bit.
 set_source_files_properties(cpp/src/engine/sensing.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 target_include_directories(swarm_engine PUBLIC cpp/include PRIVATE cpp/src)
+# Nothing outside the extension calls the engine: hidden symbols make its calls direct (no PLT) and let
+# the compiler inline and specialize across them.
+set_target_properties(swarm_engine PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_link_libraries(swarm_engine PUBLIC Eigen3::Eigen fcl ccd)
 
 # The Python extension: the only code that includes pybind11.
