@@ -171,8 +171,8 @@ const char* activation_name(Activation a) {
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 py::array_t<double> lane_function(const std::string& name, const DoubleArray& a, const DoubleArray& b) {
-  if (name != "atan2" && name != "asin" && name != "cos_2pi")
-    throw std::invalid_argument("unknown lane function '" + name + "' (atan2, asin or cos_2pi)");
+  if (name != "atan2" && name != "asin" && name != "cos_2pi" && name != "sin_2pi")
+    throw std::invalid_argument("unknown lane function '" + name + "' (atan2, asin, cos_2pi or sin_2pi)");
   if (a.size() != b.size()) throw std::invalid_argument("lane_function: the two arrays differ in size");
   const py::ssize_t n = a.size();
   py::array_t<double> out(n);
@@ -184,7 +184,15 @@ py::array_t<double> lane_function(const std::string& name, const DoubleArray& a,
       const py::ssize_t i = std::min<py::ssize_t>(begin + l, n - 1);
       x[l] = pa[i], y[l] = pb[i];
     }
-    const Lane r = name == "atan2" ? lane_atan2(x, y) : name == "asin" ? lane_asin(x) : lane_cos_2pi(x);
+    Lane r, c, s;
+    if (name == "atan2") {
+      r = lane_atan2(x, y);
+    } else if (name == "asin") {
+      r = lane_asin(x);
+    } else {
+      lane_sincos_2pi(x, c, s);
+      r = name == "cos_2pi" ? c : s;
+    }
     for (int l = 0; l < kLanes && begin + l < n; ++l) po[begin + l] = r[l];
   }
   return out;

@@ -15,8 +15,12 @@ def test_all_zero_policy_flies_straight_and_defenders_engage():
     replay = result.replay
     blue = replay["team"] == "blue"
     alive = replay["alive"][:, blue]
-    yaw = replay["att"][:, blue, 2][alive]
-    assert np.degrees(np.abs(yaw)).max() < 20.0  # spawn heading 0 = straight at the red base (+x)
+    yaw = np.degrees(np.abs(replay["att"][:, blue, 2])) * alive  # spawn heading 0 = straight at the red base (+x)
+    # Attackers spawn as close as min_spacing = 5 m, inside avoidance's 10 m, so in the first seconds a
+    # close pair swerves apart (by ~20 degrees); afterwards the held heading is flown straight.
+    settled = replay["t"] >= 10.0
+    assert yaw[settled].max() < 20.0
+    assert yaw[~settled].max() < 45.0
     x_advance = replay["pos"][-1, blue, 0] - replay["pos"][0, blue, 0]
     assert np.median(x_advance[alive[-1]]) > 0.8 * 25.0 * 200  # 25 m/s for 200 s, most of it eastwards
     red = result.teams["red"]

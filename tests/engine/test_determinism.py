@@ -66,7 +66,7 @@ def test_golden_score():
     assert round(result.teams["blue"].score, 9) == GOLDEN_BLUE_SCORE
 
 
-# Last changed when the 6-DoF models moved to SIMD packs: their own atan2/asin/cos kernels, packed
-# actuator noise and airspeed-scheduled substeps (fixed_wing_6dof) or 2 substeps (quadrotor).
-GOLDEN_TEAM_MATCH_SMALL_SEED_7 = (600, {"blue": (3, 3, 0, 0, 0, 5, 3), "red": (3, 4, 1, 0, 0, 4, 3)})
-GOLDEN_BLUE_SCORE = 29.923553905
+# Last changed when the actuator noise began taking both normals of each Box-Muller draw (one draw per
+# two controls), and fixed_wing_6dof's 1 / Va and 1 / sqrt(u^2 + w^2) came from one division.
+GOLDEN_TEAM_MATCH_SMALL_SEED_7 = (600, {"blue": (1, 0, 0, 0, 0, 1, 1), "red": (0, 1, 0, 0, 0, 0, 0)})
+GOLDEN_BLUE_SCORE = 9.897318922

@@ -44,11 +44,11 @@ inline double atan2_kernel(double y, double x) {
   return y < 0.0 ? -a : a;
 }
 
-// cos(2 pi u), branch-free like atan2_kernel. For u in [0, 1) the reduction is exact: v = u - round(u) in
-// [-1/2, 1/2) and w = v - q/4 with q = round(4 v) are exact in binary floating point, leaving cos or sin
-// of 2 pi w with |2 pi w| <= pi/4, where the Taylor series below stop at a term below 1e-17. (Rounding
-// is done by comparisons: std::floor would keep the loop from vectorizing.)
-inline double cos_2pi_kernel(double u) {
+// cos(2 pi u) and sin(2 pi u), branch-free like atan2_kernel. For u in [0, 1) the reduction is exact:
+// v = u - round(u) in [-1/2, 1/2) and w = v - q/4 with q = round(4 v) are exact in binary floating
+// point, leaving cos and sin of t = 2 pi w with |t| <= pi/4, where the Taylor series below stop at a
+// term below 1e-17. (Rounding is done by comparisons: std::floor would keep the loop from vectorizing.)
+inline void sincos_2pi_kernel(double u, double& cos_out, double& sin_out) {
   constexpr double kTwoPi = 6.283185307179586477;
   const double v = u >= 0.5 ? u - 1.0 : u;
   const double v4 = 4.0 * v;
@@ -63,9 +63,12 @@ inline double cos_2pi_kernel(double u) {
   const double sin_t =
       t * (1.0 - z * (1.0 / 6 - z * (1.0 / 120 - z * (1.0 / 5040 - z * (1.0 / 362880 - z * (1.0 / 39916800 -
       z * (1.0 / 6227020800 - z * (1.0 / 1307674368000 - z * (1.0 / 355687428096000)))))))));
-  // cos(t + q pi/2): q = 0: cos t; q = +-1: -+sin t; q = +-2: -cos t.
-  const double base = std::fabs(q) == 1.0 ? sin_t : cos_t;
-  return q >= 1.0 || q <= -2.0 ? -base : base;
+  // The angle is t + q pi/2: q = 0: (cos t, sin t); q = 1: (-sin t, cos t); q = -1: (sin t, -cos t);
+  // q = +-2: (-cos t, -sin t).
+  const bool odd = std::fabs(q) == 1.0;
+  const double c = odd ? sin_t : cos_t, s = odd ? cos_t : sin_t;
+  cos_out = q >= 1.0 || q <= -2.0 ? -c : c;
+  sin_out = q == -1.0 || q == 2.0 || q == -2.0 ? -s : s;
 }
 
 }  // namespace swarm

@@ -180,11 +180,15 @@ class FixedWing6dof final : public MotionModel {
     const LaneAir air(uu, vv, ww, rot, wind_ned);
     const Lane &va = air.airspeed, &alpha = air.alpha, &beta = air.beta;
     const Lane qbar_s = (0.5 * rho_ * area_) * va * va;
+    // 1 / Va and 1 / sqrt(u^2 + w^2) from one division (a vector division is among the slowest
+    // instructions, and this function runs 8 times per agent and step), each guarded against zero.
+    const Lane va_safe = where_above(va, 1e-3, va, Lane::Ones()), uw_safe = where_above(air.uw, 1e-9, air.uw, Lane::Ones());
+    const Lane inv_product = (va_safe * uw_safe).inverse();
     // Nondimensional rates p b / 2Va etc.; at (near) zero airspeed the dynamic pressure is zero anyway.
-    const Lane inv_2va = where_above(va, 1e-3, 0.5 * va.inverse(), Lane::Zero());
+    const Lane inv_2va = where_above(va, 1e-3, 0.5 * uw_safe * inv_product, Lane::Zero());
     const Lane pn = p * span_ * inv_2va, qn = q * chord_ * inv_2va, rn = r * span_ * inv_2va;
     // sin and cos of alpha straight from the air velocity's xz components.
-    const Lane inv_uw = where_above(air.uw, 1e-9, air.uw.inverse(), Lane::Zero());
+    const Lane inv_uw = where_above(air.uw, 1e-9, va_safe * inv_product, Lane::Zero());
     const Lane ca = where_above(air.uw, 1e-9, air.u * inv_uw, Lane::Ones()), sa = air.w * inv_uw;
 
     // Lift and drag coefficients with the stall blend (eqs. 4.9-4.10). The exp arguments are capped:

@@ -1,9 +1,9 @@
 // The disturbances of engine/disturbance.h for a pack of agents. Actuator noise, for all N controls: each
 // lane's command k clamped to [lo[k], hi[k]], plus actuator_noise (hi[k] - lo[k]) N(0, 1), clamped again.
-// Each agent's stream gives the uniforms its scalar normal() calls would take, control by control,
-// so streams advance as with one normal() per control. The stream is copied into a
-// local while it draws (its state then stays in registers), and the Box-Muller transform
-// sqrt(-2 ln u1) cos(2 pi u2) runs on lanes: per-lane libm calls were a quarter of the motion stage.
+// The normals come in pairs from one Box-Muller draw, sqrt(-2 ln u1) (cos, sin)(2 pi u2): controls 2j
+// and 2j + 1 take pair j, so an agent's stream gives two uniforms per two controls, in control order
+// (Rng::normal_uniforms). The stream is copied into a local while it draws (its state then stays in
+// registers), and the transform runs on lanes: per-lane libm calls were a quarter of the motion stage.
 #pragma once
 
 #include "engine/disturbance.h"
@@ -21,17 +21,23 @@ void actuate_pack(const Disturbance& disturbance, Data& d, const int* rows, int 
     out[k] = out[k].max(lo[k]).min(hi[k]);
   }
   if (disturbance.actuator_noise <= 0.0) return;
-  alignas(64) double u1[N][kLanes], u2[N][kLanes];
+  constexpr int kPairs = (N + 1) / 2;
+  alignas(64) double u1[kPairs][kLanes], u2[kPairs][kLanes];
   for (int l = 0; l < n; ++l) {
     Rng rng = d.agent_rng[rows[l]];
-    for (int k = 0; k < N; ++k) rng.normal_uniforms(u1[k][l], u2[k][l]);
+    for (int j = 0; j < kPairs; ++j) rng.normal_uniforms(u1[j][l], u2[j][l]);
     d.agent_rng[rows[l]] = rng;
   }
-  for (int k = 0; k < N; ++k) {
-    for (int l = n; l < kLanes; ++l) u1[k][l] = u1[k][n - 1], u2[k][l] = u2[k][n - 1];  // spare lanes draw nothing
-    const Lane normal =
-        (-2.0 * Lane(Eigen::Map<const Lane>(u1[k])).log()).sqrt() * lane_cos_2pi(Eigen::Map<const Lane>(u2[k]));
-    out[k] = (out[k] + disturbance.actuator_noise * (hi[k] - lo[k]) * normal).max(lo[k]).min(hi[k]);
+  for (int j = 0; j < kPairs; ++j) {
+    for (int l = n; l < kLanes; ++l) u1[j][l] = u1[j][n - 1], u2[j][l] = u2[j][n - 1];  // spare lanes draw nothing
+    const Lane radius = (-2.0 * Lane(Eigen::Map<const Lane>(u1[j])).log()).sqrt();
+    Lane c, s;
+    lane_sincos_2pi(Eigen::Map<const Lane>(u2[j]), c, s);
+    const Lane normal[2] = {radius * c, radius * s};
+    for (int h = 0; h < 2 && 2 * j + h < N; ++h) {
+      const int k = 2 * j + h;
+      out[k] = (out[k] + disturbance.actuator_noise * (hi[k] - lo[k]) * normal[h]).max(lo[k]).min(hi[k]);
+    }
   }
 }
 
