@@ -49,9 +49,10 @@ def test_asin_matches_libm_and_clamps():
 # The bound is the rounding of t = 2 pi w (|t| <= pi/4, about 1.7e-16) carried into the result, plus
 # the series' own: measured 2.8e-16 for cos and 3.3e-16 for sin.
 @pytest.mark.parametrize("name, exact, bound", [("cos_2pi", np.cos, 3e-16), ("sin_2pi", np.sin, 4e-16)])
-def test_sincos_2pi_matches_libm_on_the_unit_interval(name, exact, bound):
+def test_sincos_2pi_matches_libm_on_its_domain(name, exact, bound):
+    # [-1/2, 1): uniforms in [0, 1) (the noise) and yaw / 2 pi in [-1/2, 1/2) (the heading frames).
     rng = np.random.default_rng(2)
-    u = np.concatenate([rng.uniform(0, 1, 200_000), np.arange(8) / 8, [1 - 2**-53, 2**-53]])
+    u = np.concatenate([rng.uniform(-0.5, 1, 300_000), np.arange(-4, 8) / 8, [1 - 2**-53, 2**-53, -2**-53]])
     got = _core.lane_function(name, u, u)
     want = exact(2 * LD(np.pi) * u.astype(LD)) if np.finfo(LD).eps < 1e-18 else exact(2 * np.pi * u)
     # Absolute, not relative: near its zeros the function is tiny and its relative error meaningless.

@@ -1,6 +1,7 @@
-// Scalar kernels for atan2 and cos(2 pi u) built from arithmetic and ternaries only, so that a loop of
-// them over SIMD lanes vectorizes (plugins/motion/lane_math.h); the controllers and `neural` call them
-// directly, so every part of the engine computes these angles alike.
+// Scalar kernels for atan2 and the cos and sin of 2 pi u, built from arithmetic and ternaries only, so
+// that a loop of them over SIMD lanes vectorizes (plugins/motion/lane_math.h, the observations' heading
+// frames); the controllers and `neural` call them directly, so every part of the engine computes these
+// angles alike.
 //
 // atan2 (within 4 ulp of the exact angle; tests/physics/test_lane_math.py):
 //  1. Octant: with hi = max(|x|, |y|), lo = min(|x|, |y|), the angle a = atan(lo / hi) is in [0, pi/4].
@@ -44,7 +45,7 @@ inline double atan2_kernel(double y, double x) {
   return y < 0.0 ? -a : a;
 }
 
-// cos(2 pi u) and sin(2 pi u), branch-free like atan2_kernel. For u in [0, 1) the reduction is exact:
+// cos(2 pi u) and sin(2 pi u), branch-free like atan2_kernel. For u in [-1/2, 1) the reduction is exact:
 // v = u - round(u) in [-1/2, 1/2) and w = v - q/4 with q = round(4 v) are exact in binary floating
 // point, leaving cos and sin of t = 2 pi w with |t| <= pi/4, where the Taylor series below stop at a
 // term below 1e-17. (Rounding is done by comparisons: std::floor would keep the loop from vectorizing.)

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "engine/fast_math.h"
 #include "engine/math.h"
 #include "engine/sensing.h"
 
@@ -46,14 +47,11 @@ void merge_nearest(const TeamGrid& g, const Data& d, const int* rows, int n, dou
   for (int l = 0; l < n; ++l) query_grid(g, d.pos.col(rows[l]), rows[l], range2, K, best[l]);
 }
 
-// One agent's 102 observations into `out`, given its nearest allies and enemies; the cos and sin of its
-// yaw (the heading frame they are expressed in) into heading[0, 2).
+// One agent's 102 observations into `out`, given its nearest allies and enemies and its heading frame.
 void observe(const Model& m, const Data& d, int row, const Neighbours& allies, const Neighbours& enemies,
-             float* out, double* heading) {
+             const HeadingFrame& frame, float* out) {
   const Eigen::Vector3d p = d.pos.col(row), v = d.vel.col(row);
   const double yaw = d.att(2, row);
-  const HeadingFrame frame{std::cos(yaw), std::sin(yaw)};
-  heading[0] = frame.c, heading[1] = frame.s;
   const int team = m.agent_team[row];
 
   // 0-8: own state. Position is absolute (world frame) so the policy knows where the ground and the
@@ -119,9 +117,15 @@ void observe_all(const Model& m, Data& d) {
       merge_nearest<kObsAllies>(d.grids[g.team], d, rows, n, range2, allies);
       for (size_t t = 0; t < m.teams.size(); ++t)
         if (static_cast<int>(t) != g.team) merge_nearest<kObsEnemies>(d.grids[t], d, rows, n, range2, enemies);
+      // The heading frames of the pack: cos and sin of yaw / 2 pi turns, eight in one vectorized loop
+      // (a libm sincos per agent was a tenth of this stage).
+      double turns[8], c[8], s[8];
+      for (int l = 0; l < 8; ++l) turns[l] = wrap_angle(d.att(2, rows[l < n ? l : n - 1])) * (0.5 * kInvPi);
+      for (int l = 0; l < 8; ++l) sincos_2pi_kernel(turns[l], c[l], s[l]);
       for (int l = 0; l < n; ++l) {
         const int col = d.policy_col[rows[l]];
-        observe(m, d, rows[l], allies[l], enemies[l], b.obs.col(col).data(), b.heading.col(col).data());
+        b.heading(0, col) = c[l], b.heading(1, col) = s[l];
+        observe(m, d, rows[l], allies[l], enemies[l], HeadingFrame{c[l], s[l]}, b.obs.col(col).data());
       }
       n = 0;
     };
