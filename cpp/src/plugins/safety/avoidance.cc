@@ -10,7 +10,7 @@
 // When it overrides it clears has_target, so target-seeking controllers (simple_quadrotor_lqr) follow
 // heading and altitude. Firing (cmd.fire) is never touched: SPEC §6 "firing decisions are not affected".
 //
-// Neighbour search: one k=1 query per agent on the sense stage's spatial index, O(1) at fixed density.
+// Neighbour search: one range scan per agent on the sense stage's spatial index, O(1) at fixed density.
 #include <algorithm>
 #include <cmath>
 
@@ -59,11 +59,17 @@ class Avoidance final : public Safety {
  private:
   // Nearest live agent of any team other than i within avoid_distance (3-D), or -1; the lower row wins
   // ties. The sense stage's spatial index holds this step's positions (safety runs before motion).
+  // A scan of the few cells within avoid_distance (for_each_within), cheaper for so short a range than
+  // query_grid's nearest-first walk.
   int nearest_neighbour(const Model& m, const Data& d, int i) const {
-    Neighbours best;
-    const double limit2 = avoid_distance_ * avoid_distance_;
-    for (const TeamGrid& grid : d.grids) query_grid(grid, d.pos.col(i), i, limit2, 1, best);
-    return best.count ? best.idx[0] : -1;
+    int best = -1;
+    double best2 = 0.0;
+    for (const TeamGrid& grid : d.grids) {
+      for_each_within(grid, d.pos.col(i), avoid_distance_, [&](int j, double d2) {
+        if (j != i && (best < 0 || d2 < best2 || (d2 == best2 && j < best))) best = j, best2 = d2;
+      });
+    }
+    return best;
   }
 
   double ground_altitude_, ground_horizon_, climb_altitude_, avoid_distance_, min_altitude_;
