@@ -41,18 +41,22 @@ void motion_stage(const Model& m, Data& d) {
 }
 
 // A diverged agent is removed and counted; the episode goes on. Its last finite position is kept so
-// replays and scores stay finite.
+// replays and scores stay finite, and its motion state is zeroed so that it does not fail the whole-array
+// test below again.
 void nonfinite_stage(const Model& m, Data& d) {
+  // x * 0 is 0 for every finite x and NaN otherwise. Dead agents' values are finite too (see above), so
+  // one vectorized sum over the whole arrays clears the usual step; only a non-zero sum looks per agent.
+  auto zero_sum = [](const auto& values) { return (values.array() * 0.0).sum(); };
+  if (zero_sum(d.pos) + zero_sum(d.vel) + zero_sum(d.att) + zero_sum(d.motion_state) == 0.0) return;
   for (int i = 0; i < m.n_agent; ++i) {
     if (!d.alive[i]) continue;
-    // x * 0 is 0 for every finite x and NaN otherwise: one vectorized sum instead of a test per value.
-    const double zero = (d.pos.col(i).array() * 0.0).sum() + (d.vel.col(i).array() * 0.0).sum() +
-                        (d.att.col(i).array() * 0.0).sum() + (d.motion_state.col(i).array() * 0.0).sum();
-    const bool finite = zero == 0.0;
+    const bool finite = zero_sum(d.pos.col(i)) + zero_sum(d.vel.col(i)) + zero_sum(d.att.col(i)) +
+                            zero_sum(d.motion_state.col(i)) == 0.0;
     if (finite) continue;
     d.pos.col(i) = d.prev_pos.col(i);
     d.vel.col(i).setZero();
     d.att.col(i).setZero();
+    d.motion_state.col(i).setZero();
     d.failed[i] = 1;
     ++d.stats[m.agent_team[i]].nonfinite;
     remove_agent(m, d, i);
