@@ -61,7 +61,8 @@ class Rng {
   }
 
   // The two uniforms one normal() consumes, in its order: u1 in (0, 1] (so its log is finite), then u2.
-  // The motion models' packed actuator noise draws these and does the transform on SIMD lanes.
+  // The motion models' packed actuator noise draws these, one pair for two controls (both normals of the
+  // Box-Muller transform, on SIMD lanes: plugins/motion/lane_noise.h).
   void normal_uniforms(double& u1, double& u2) {
     u1 = 1.0 - uniform();
     u2 = uniform();
