@@ -405,7 +405,7 @@ PYBIND11_MODULE(_core, m) {
         "Indices of the k nearest allies and enemies of every point (spatial-index test hook); packed: the "
         "sense stage's branch-free scan instead of the cell walk.");
   m.def("lane_function", &lane_function, py::arg("name"), py::arg("a"), py::arg("b"),
-        "atan2(a, b), asin(a) or cos(2 pi a) as the motion models compute them on SIMD lanes (test hook).");
+        "atan2(a, b), asin(a), cos(2 pi a) or sin(2 pi a) as the engine computes them on SIMD lanes (test hook).");
   m.attr("OBS_SIZE") = kObsSize;
   m.attr("OBS_VERSION") = kObsVersion;
   m.attr("EVENT_TYPES") = py::make_tuple("shot", "kill", "ground_collision", "midair_collision", "base_hit");

@@ -110,8 +110,7 @@ struct Data {
   bool profile = false;            // accumulate stage_seconds in step()
   double stage_seconds[kStageCount] = {};
   std::vector<TeamGrid> grids;          // (n_team) spatial index, used when model.needs_sensing
-  int removals = 0;                     // agents removed this episode (remove_agent)
-  int grids_steps = -1, grids_removals = -1;  // `steps` and `removals` when the grids were last built
+  int grids_steps = -1, grids_removals = -1;  // `steps` and agents removed when the grids were last built
   std::vector<PolicyBuffers> policy;    // (n_policy_net)
   std::vector<int> policy_col;          // (n) column of each agent in its policy's buffers, or -1
 };

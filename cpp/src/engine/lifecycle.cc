@@ -6,7 +6,6 @@ namespace swarm {
 void remove_agent(const Model& m, Data& d, int row) {
   if (!d.alive[row]) return;
   d.alive[row] = 0;
-  ++d.removals;
   ++d.stats[m.agent_team[row]].losses;
 }
 

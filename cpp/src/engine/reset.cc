@@ -32,7 +32,6 @@ void reset(const Model& m, Data& d, uint64_t seed) {
   d.time = 0.0;
   d.steps = 0;
   d.done = false;
-  d.removals = 0;
   d.grids_steps = d.grids_removals = -1;  // the grids index the last episode's agents
   for (double& seconds : d.stage_seconds) seconds = 0.0;
   d.events.clear();

@@ -18,7 +18,7 @@ int target_cells(int n) { return std::max(1, n / 2); }
 double gap(double v, double lo, double hi) { return v < lo ? lo - v : (v > hi ? v - hi : 0.0); }
 
 void offer(Neighbours& best, int k, int j, double d2) {
-  auto before = [&](int a) { return d2 < best.d2[a] || (d2 == best.d2[a] && j < best.idx[a]); };
+  auto before = [&](int a) { return goes_before(d2, j, best.d2[a], best.idx[a]); };
   if (best.count == k && !before(k - 1)) return;
   int slot = best.count < k ? best.count++ : k - 1;
   while (slot > 0 && before(slot - 1)) {
@@ -113,10 +113,12 @@ void build_grids(std::vector<TeamGrid>& grids, const std::vector<std::vector<int
 }
 
 void refresh_grids(const Model& m, Data& d) {
-  if (d.grids_steps == d.steps && d.grids_removals == d.removals) return;
+  int removed = 0;  // every removal counts as a loss of the agent's team (remove_agent)
+  for (const TeamStats& s : d.stats) removed += s.losses;
+  if (d.grids_steps == d.steps && d.grids_removals == removed) return;
   build_grids(d.grids, m.team_rows, d.pos, d.alive);
   d.grids_steps = d.steps;
-  d.grids_removals = d.removals;
+  d.grids_removals = removed;
 }
 
 void query_grid(const TeamGrid& g, const Eigen::Vector3d& q, int exclude, double range2, int k, Neighbours& best) {

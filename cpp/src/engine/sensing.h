@@ -23,6 +23,12 @@ struct Neighbours {
   double d2[kMaxNeighbours];  // squared distances, m^2
 };
 
+// Whether a neighbour at squared distance d2 with row j goes before the one at (best_d2, best_j): nearer,
+// or as near with the lower row. Every neighbour query orders its results by this rule.
+inline bool goes_before(double d2, int j, double best_d2, int best_j) {
+  return d2 < best_d2 || (d2 == best_d2 && j < best_j);
+}
+
 // The squared length of (dx, dy, dz): the one formula every query uses. sensing.cc, where the sense
 // stage's queries live, is compiled without FMA contraction (CMakeLists.txt), so that their scalar and
 // vector evaluations (query_grid, nearest_in_pack) round alike. (for_each_within, instantiated in the

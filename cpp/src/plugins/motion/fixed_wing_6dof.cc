@@ -182,7 +182,8 @@ class FixedWing6dof final : public MotionModel {
     const Lane qbar_s = (0.5 * rho_ * area_) * va * va;
     // 1 / Va and 1 / sqrt(u^2 + w^2) from one division (a vector division is among the slowest
     // instructions, and this function runs 8 times per agent and step), each guarded against zero.
-    const Lane va_safe = where_above(va, 1e-3, va, Lane::Ones()), uw_safe = where_above(air.uw, 1e-9, air.uw, Lane::Ones());
+    const Lane va_safe = where_above(va, 1e-3, va, Lane::Ones());
+    const Lane uw_safe = where_above(air.uw, 1e-9, air.uw, Lane::Ones());
     const Lane inv_product = (va_safe * uw_safe).inverse();
     // Nondimensional rates p b / 2Va etc.; at (near) zero airspeed the dynamic pressure is zero anyway.
     const Lane inv_2va = where_above(va, 1e-3, 0.5 * uw_safe * inv_product, Lane::Zero());

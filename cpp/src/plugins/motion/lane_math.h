@@ -1,8 +1,8 @@
 // Inverse trigonometry, and cos and sin of 2 pi u, on lanes. Eigen 3.4 vectorizes exp and sqrt for
-// doubles but not atan2, asin, cos or sin, and a libm call per lane would undo the packing, so each lane runs the branch-free
-// kernels of engine/fast_math.h, in one loop over the lanes that the compiler vectorizes. Accuracy
-// (tests/physics/test_lane_math.py): atan2 within 4 ulp of the exact angle, asin within 6, cos and sin
-// within 3e-16.
+// doubles but not atan2, asin, cos or sin, and a libm call per lane would undo the packing, so each
+// lane runs the branch-free kernels of engine/fast_math.h, in one loop over the lanes that the compiler
+// vectorizes. Accuracy (tests/physics/test_lane_math.py): atan2 within 4 ulp of the exact angle, asin
+// within 6, cos within 3e-16 and sin within 4e-16.
 #pragma once
 
 #include "engine/fast_math.h"
@@ -23,7 +23,7 @@ inline Lane lane_asin(const Lane& s) {
   return lane_atan2(c, ((1.0 - c) * (1.0 + c)).sqrt());
 }
 
-// cos(2 pi u) and sin(2 pi u) for u in [0, 1).
+// cos(2 pi u) and sin(2 pi u) for u in [-1/2, 1).
 inline void lane_sincos_2pi(const Lane& u, Lane& c, Lane& s) {
   for (int l = 0; l < kLanes; ++l) sincos_2pi_kernel(u[l], c[l], s[l]);
 }

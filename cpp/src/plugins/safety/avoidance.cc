@@ -66,7 +66,7 @@ class Avoidance final : public Safety {
     double best2 = 0.0;
     for (const TeamGrid& grid : d.grids) {
       for_each_within(grid, d.pos.col(i), avoid_distance_, [&](int j, double d2) {
-        if (j != i && (best < 0 || d2 < best2 || (d2 == best2 && j < best))) best = j, best2 = d2;
+        if (j != i && (best < 0 || goes_before(d2, j, best2, best))) best = j, best2 = d2;
       });
     }
     return best;

@@ -92,7 +92,7 @@ class Gun final : public Weapon {
         if (!d.alive[j] || r2 <= 0.0) return;  // killed earlier in this weapon stage, or coincident
         if (!have_nose) nose = nose_direction(d.att(0, i), d.att(1, i), d.att(2, i)), have_nose = true;
         if ((d.pos.col(j) - p).dot(nose) < cos_half_angle_ * std::sqrt(r2)) return;
-        if (best < 0 || r2 < best2 || (r2 == best2 && j < best)) {
+        if (best < 0 || goes_before(r2, j, best2, best)) {
           best = j;
           best2 = r2;
         }
