@@ -1,9 +1,10 @@
-// The fixed-order dense layer (swarm/dense.h). The kernel computes a tile of kTilePanels panels (48
-// output rows) by up to kTileColumns columns in registers: per k, three weight vectors are loaded and
-// each column's x_k is broadcast into 24 fused multiply-adds. Edge tiles (fewer panels or columns) run
-// the same per-element arithmetic, which is what makes the result independent of the tiling.
+// The fixed-order dense layer (swarm/dense.h). The kernel computes a tile of up to kTilePanels panels by
+// up to kTileColumns columns in registers (on AVX-512, 48 output rows by 8 columns: per k, three weight
+// vectors are loaded and each column's x_k is broadcast into 24 fused multiply-adds). Edge tiles (fewer
+// panels or columns) run the same per-element arithmetic, which is what makes the result independent of
+// the tiling, and of the tile shape each instruction set gets.
 //
-// GCC vector extensions lower to AVX-512 with -march=native and to narrower vectors elsewhere; this file
+// The arithmetic is on the target's native vectors (dense_math.h's NativeVec); this file
 // is compiled with -ffp-contract=fast (CMakeLists.txt) so `acc + w * x` is one FMA wherever the target
 // has FMA, in every tile alike.
 #include "swarm/dense.h"
@@ -20,29 +21,44 @@ namespace {
 
 using namespace dense_math;
 
-constexpr int kTilePanels = 3;
-constexpr int kTileColumns = 8;
+// The tile is as large as the vector register file allows. A panel is kPanel / kNativeLanes native
+// vectors (dense_math.h); a tile of P panels by C columns holds P * kSub * C accumulators, plus P * kSub
+// weight vectors and one broadcast. A tile that does not fit spills its accumulators on every k.
+constexpr int kSub = kPanel / kNativeLanes;
+#if defined(__AVX512F__)
+constexpr int kVectorRegisters = 32, kTilePanels = 3, kTileColumns = 8;  // 24 + 3 + 1 = 28 zmm
+#elif defined(__AVX__)
+constexpr int kVectorRegisters = 16, kTilePanels = 1, kTileColumns = 6;  // 12 + 2 + 1 = 15 ymm
+#else
+constexpr int kVectorRegisters = 16, kTilePanels = 1, kTileColumns = 2;  // 8 + 4 + 1 = 13 xmm
+#endif
+static_assert(kTilePanels * kSub * kTileColumns + kTilePanels * kSub + 1 <= kVectorRegisters,
+              "a tile's accumulators, weights and broadcast must fit the vector registers");
 
-// One tile: panels [p0, p0 + P) of the layer by columns [j0, j0 + C).
+// One tile: panels [p0, p0 + P) of the layer by columns [j0, j0 + C), as R = P * kSub native rows.
 template <int P, int C>
 void tile(const PackedLayer& layer, Activation activation, int p0, const float* const* x, float* const* y) {
+  constexpr int R = P * kSub;
   const int in = layer.in;
-  const float* w[P];
-  for (int p = 0; p < P; ++p) w[p] = layer.weights.data() + static_cast<size_t>(p0 + p) * in * kPanel;
-  Vec acc[P][C];
-  for (int p = 0; p < P; ++p)
-    for (int c = 0; c < C; ++c) acc[p][c] = Vec{};
+  // Row r is native vector r % kSub of panel p0 + r / kSub: k-major, kPanel floats apart per k.
+  const float* w[R];
+  for (int r = 0; r < R; ++r)
+    w[r] = layer.weights.data() + static_cast<size_t>(p0 + r / kSub) * in * kPanel + r % kSub * kNativeLanes;
+  NativeVec acc[R][C];
+  for (int r = 0; r < R; ++r)
+    for (int c = 0; c < C; ++c) acc[r][c] = NativeVec{};
   for (int k = 0; k < in; ++k) {
-    Vec wk[P];
-    for (int p = 0; p < P; ++p) wk[p] = load(w[p] + k * kPanel);
+    NativeVec wk[R];
+    for (int r = 0; r < R; ++r) wk[r] = load<NativeVec>(w[r] + k * kPanel);
     for (int c = 0; c < C; ++c) {
       const float xk = x[c][k];
-      for (int p = 0; p < P; ++p) acc[p][c] = acc[p][c] + wk[p] * xk;
+      for (int r = 0; r < R; ++r) acc[r][c] = acc[r][c] + wk[r] * xk;
     }
   }
-  for (int p = 0; p < P; ++p) {
-    const Vec b = load(layer.bias.data() + (p0 + p) * kPanel);
-    for (int c = 0; c < C; ++c) store(y[c] + (p0 + p) * kPanel, activate(acc[p][c] + b, activation));
+  for (int r = 0; r < R; ++r) {
+    const int offset = p0 * kPanel + r * kNativeLanes;
+    const NativeVec b = load<NativeVec>(layer.bias.data() + offset);
+    for (int c = 0; c < C; ++c) store(y[c] + offset, activate(acc[r][c] + b, activation));
   }
 }
 
@@ -54,8 +70,12 @@ constexpr std::array<TileFn, sizeof...(C)> tiles_of(std::integer_sequence<int, C
 }
 
 constexpr auto kColumnRange = std::make_integer_sequence<int, kTileColumns>{};
-const std::array<TileFn, kTileColumns> kTiles[kTilePanels] = {
-    tiles_of<1>(kColumnRange), tiles_of<2>(kColumnRange), tiles_of<3>(kColumnRange)};
+template <int... P>
+constexpr std::array<std::array<TileFn, kTileColumns>, sizeof...(P)> tile_table(std::integer_sequence<int, P...>) {
+  return {tiles_of<P + 1>(kColumnRange)...};
+}
+// kTiles[P - 1][C - 1]: the tile of P panels by C columns.
+constexpr auto kTiles = tile_table(std::make_integer_sequence<int, kTilePanels>{});
 
 }  // namespace
 
@@ -97,8 +117,8 @@ void dense_forward(const PackedLayer& layer, Activation activation, const float*
 }
 
 float dense_tanh(float x) {
-  float out[kPanel];
-  store(out, tanh_vec(splat(x)));
+  float out[kNativeLanes];
+  store(out, tanh_vec(splat<NativeVec>(x)));
   return out[0];
 }
 

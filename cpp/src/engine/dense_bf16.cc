@@ -393,18 +393,21 @@ double gflops_for(double seconds, double flops_per_round, Body body) {
 }
 
 constexpr int kPeakChains = 24;
+// Independent FMA chains on the fp32 kernel's native vectors: enough to cover FMA latency times
+// throughput, few enough to stay in registers (32 zmm, or 16 ymm/xmm).
+constexpr int kFp32PeakChains = kNativeLanes == 16 ? 24 : 12;
 
 void fp32_rounds(long rounds) {
-  Vec acc[kPeakChains];
-  for (int i = 0; i < kPeakChains; ++i) acc[i] = splat(1.0f + i * 1e-3f);
-  Vec m = splat(0.999999f), a = splat(1e-7f);
+  NativeVec acc[kFp32PeakChains];
+  for (int i = 0; i < kFp32PeakChains; ++i) acc[i] = splat<NativeVec>(1.0f + i * 1e-3f);
+  NativeVec m = splat<NativeVec>(0.999999f), a = splat<NativeVec>(1e-7f);
   __asm__ volatile("" : "+m"(m), "+m"(a));
   for (long r = 0; r < rounds; ++r) {
 #pragma GCC unroll 32
-    for (int i = 0; i < kPeakChains; ++i) acc[i] = acc[i] * m + a;
+    for (int i = 0; i < kFp32PeakChains; ++i) acc[i] = acc[i] * m + a;
   }
   float sink = 0;
-  for (int i = 0; i < kPeakChains; ++i) sink += acc[i][0];
+  for (int i = 0; i < kFp32PeakChains; ++i) sink += acc[i][0];
   __asm__ volatile("" ::"m"(sink));
 }
 
@@ -452,7 +455,7 @@ SWARM_TARGET_AMX void amx_rounds(long rounds) {
 
 double peak_gflops(DenseKernel kernel, double seconds) {
   switch (kernel) {
-    case DenseKernel::Fp32: return gflops_for(seconds, 2.0 * kPanel * kPeakChains, fp32_rounds);
+    case DenseKernel::Fp32: return gflops_for(seconds, 2.0 * kNativeLanes * kFp32PeakChains, fp32_rounds);
     case DenseKernel::Bf16Avx512: return gflops_for(seconds, 64.0 * kPeakChains, bf16_rounds);
     case DenseKernel::Bf16Amx: return gflops_for(seconds, 4.0 * 16384, amx_rounds);
   }
