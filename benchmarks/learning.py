@@ -132,6 +132,8 @@ def main() -> None:
     parser.add_argument("--test-episodes", type=int, default=10)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--out", default="runs/learning")
+    parser.add_argument("--arms", nargs="+", help="only these arms (es, cem, gass, es-m3)")
+    parser.add_argument("--step", type=int, help="advance all runs together, K iterations at a time")
     args = parser.parse_args()
     study = STUDIES[args.study]
     population = args.population or study["population"]
@@ -139,21 +141,27 @@ def main() -> None:
     n_seeds = args.seeds or study["seeds"]
     out = Path(args.out) / args.study
     mission = study["mission"]
+    arms = [(algo, m) for algo, m in study["arms"] if not args.arms or arm_name(algo, m) in args.arms]
     runs: dict[str, list[list[dict]]] = {}
-    for algo, m in study["arms"]:
-        for seed in range(n_seeds):
-            # Equal episodes per iteration: m episodes per sample for N/m samples (kept even for mirroring).
-            n = population if m == 1 else max(2, 2 * round(population / m / 2))
-            folder = out / f"{arm_name(algo, m)}-seed{seed}"
-            rows = train(mission, folder, algo, seed, n, iterations, m, args.test_every or study["test_every"],
-                         args.test_episodes, args.workers, **PINNED.get(args.study, {}).get(algo, {}))
-            runs.setdefault(arm_name(algo, m), []).append(rows)
-            print(f"{arm_name(algo, m)} seed {seed}: {rows[-1]['episodes']} episodes, final test median "
-                  f"{final_test(rows):.2f}", flush=True)
+    # With --step K every run goes to K iterations, then all to 2K, ...: a study cut short leaves its arms
+    # at the same progress rather than some finished and others not started.
+    targets = sorted({*range(args.step, iterations, args.step), iterations}) if args.step else [iterations]
+    for target in targets:
+        runs = {}
+        for algo, m in arms:
+            for seed in range(n_seeds):
+                # Equal episodes per iteration: m episodes per sample for N/m samples (kept even for mirroring).
+                n = population if m == 1 else max(2, 2 * round(population / m / 2))
+                folder = out / f"{arm_name(algo, m)}-seed{seed}"
+                rows = train(mission, folder, algo, seed, n, target, m, args.test_every or study["test_every"],
+                             args.test_episodes, args.workers, **PINNED.get(args.study, {}).get(algo, {}))
+                runs.setdefault(arm_name(algo, m), []).append(rows)
+                print(f"{arm_name(algo, m)} seed {seed}: {rows[-1]['iteration']} iterations, {rows[-1]['episodes']} "
+                      f"episodes, final test median {final_test(rows):.2f}", flush=True)
     baseline = [untrained(mission, s, args.test_episodes, args.workers) for s in range(n_seeds)]
     pinned = PINNED.get(args.study, {})
     settings = ", ".join(f"{a} σ {pinned.get(a, {}).get('sigma', OPTIMIZERS[a].DEFAULTS['sigma']):g} "
-                         f"lr {pinned.get(a, {}).get('lr', OPTIMIZERS[a].DEFAULTS['lr']):g}" for a in dict(study["arms"]))
+                         f"lr {pinned.get(a, {}).get('lr', OPTIMIZERS[a].DEFAULTS['lr']):g}" for a in dict(arms))
     lines = [f"{mission}: N {population}, {iterations} iterations, {n_seeds} run seed(s) per arm, "
              f"{args.test_episodes} held-out test episodes per seed; defaults: {settings}", "",
              "| arm | final test median per seed | mean | bootstrap 95 % CI of the mean |", "|---|---|---|---|",
