@@ -10,6 +10,12 @@ OBS_VERSION: int
 EVENT_TYPES: tuple[str, ...]   # Event::type codes, in order
 STAGE_NAMES: tuple[str, ...]   # the step's timed stages, in order
 ACTIVATIONS: tuple[str, ...]   # Activation codes, in order
+STAT_NAMES: tuple[str, ...]    # a team's statistics, in the metric's order
+MAX_TEAMS: int                 # teams a mission may have (a bit each in the alliance masks)
+POLICY_OUTPUTS: int            # outputs of every policy network (speed, heading, altitude commands)
+PRECISIONS: tuple[str, ...]    # a policy's `precision` values: fp32, bf16
+BUILD_ISA: str                 # the instruction set the engine was compiled for, e.g. avx512f+fma
+BUILD_SANITIZED: bool          # built with the sanitizers (make sanitize)
 
 def plugin_registry() -> list[dict[str, Any]]:
     """Every plugin: {kind, name, doc, params: [{name, type, default, unit, min, max, doc, choices, required,
@@ -20,7 +26,10 @@ class Model:
     def __init__(self, config: dict[str, Any]) -> None:
         """Compiles MissionSpec.engine_config(); raises ValueError naming the bad part."""
     @property
-    def policies(self) -> list[dict[str, Any]]: ...
+    def policies(self) -> list[dict[str, Any]]:
+        """Per network: {name, layers, activation, n_params (of one copy), copies (1, or one per agent that
+        runs it: the parameters are the copies' vectors end to end), precision (asked), kernel (run on this
+        machine: fp32, avx512_bf16 or amx_bf16), teams, n_agents}."""
     @property
     def n_agent(self) -> int: ...
     @property

@@ -56,12 +56,21 @@ def test_a_path_still_wins_and_a_missing_name_is_one_error_line(tmp_path):
     assert len(missing.stderr.strip().splitlines()) == 1
 
 
-@pytest.mark.parametrize("name", ["swarm-run", "swarm-evolve", "swarm-replay"])
+@pytest.mark.parametrize("name", ["swarm-run", "swarm-evolve", "swarm-replay", "swarm-match"])
 def test_version_on_every_command(name):
     done = command(name, "--version")
     assert done.returncode == 0, done.stderr
     assert done.stdout.split()[:2] == [name, importlib.metadata.version("swarm-evolve")]
     assert swarm.__version__ == importlib.metadata.version("swarm-evolve")
+
+
+@pytest.mark.parametrize("args, usage", [(["train", "--help"], "usage: swarm-evolve [train] "),
+                                         (["plot", "--help"], "usage: swarm-evolve plot "),
+                                         (["--help"], "usage: swarm-evolve [train] MISSION")])
+def test_each_subcommand_help_shows_how_to_call_it(args, usage):
+    done = command("swarm-evolve", *args)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith(usage), done.stdout.splitlines()[0]
 
 
 # simple_aircraft turns exactly as it banks (yaw' = V/L tan(roll)); the 6-DoF model also while it rolls

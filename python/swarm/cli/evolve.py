@@ -33,7 +33,9 @@ def _algorithm_options() -> str:
     return "\n".join(lines)
 
 
-def build_parser(prog: str = "swarm-evolve") -> argparse.ArgumentParser:
+def build_parser() -> argparse.ArgumentParser:
+    # One usage for both spellings: `swarm-evolve train MISSION` and the default `swarm-evolve MISSION`.
+    prog = "swarm-evolve [train]"
     parser = argparse.ArgumentParser(
         prog=prog, description="Train a mission's policy (plot curves with: swarm-evolve plot RUN... --out F)",
         epilog=_algorithm_options(), formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -242,7 +244,7 @@ def command_parser() -> argparse.ArgumentParser:
                                      usage="swarm-evolve [train] MISSION [options] | swarm-evolve plot RUN... --out F")
     add_version(parser)
     commands = parser.add_subparsers(dest="command", metavar="{train,plot}")
-    commands.add_parser("train", add_help=False, parents=[build_parser("swarm-evolve train")],
+    commands.add_parser("train", add_help=False, parents=[build_parser()],
                         help="train a policy (the default command): swarm-evolve train --help")
     commands.add_parser("plot", add_help=False, parents=[plot_parser()],
                         help="draw learning curves of run folders: swarm-evolve plot --help")

@@ -8,7 +8,7 @@ import argparse
 import json
 import sys
 
-from swarm.cli.common import UserError, guarded
+from swarm.cli.common import UserError, add_version, guarded
 from swarm.cli.run import policy_args
 
 
@@ -16,7 +16,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="swarm-match", description="Play policies against each other (or one against the mission's own "
                                         "opponents) over many held-out seeds.")
-    parser.add_argument("mission", help="mission file (.xml or .yaml)")
+    add_version(parser)
+    parser.add_argument("mission", help="mission file (.xml or .yaml), or a packaged mission's name")
     parser.add_argument("--policy", dest="policies", action="append", default=[], metavar="TEAM=POLICY.npz",
                         help="a team's policy file (repeatable); the first team given is the one judged")
     parser.add_argument("--episodes", type=int, default=100, help="episodes, one per seed (default 100)")
@@ -53,6 +54,7 @@ def main(argv: list[str] | None = None) -> int:
     def body() -> int:
         from swarm.evaluate import EvaluatorError
         from swarm.match import MatchError, play_match
+        from swarm.mission.catalog import resolve_mission
         from swarm.policy import PolicyError
 
         try:
@@ -60,7 +62,7 @@ def main(argv: list[str] | None = None) -> int:
             if member:
                 raise UserError(f"--policy {member}: a match plays team policies (TEAM=POLICY.npz), not a member "
                                 "file of a whole layout")
-            report = play_match(args.mission, policies, args.episodes, args.workers, args.seed, args.overrides,
+            report = play_match(resolve_mission(args.mission), policies, args.episodes, args.workers, args.seed, args.overrides,
                                 args.backend, args.address)
         except (MatchError, PolicyError, EvaluatorError) as error:
             raise UserError(str(error)) from None
