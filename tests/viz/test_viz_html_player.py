@@ -6,51 +6,18 @@ reads ?seek=, ?follow=, ?zoom= and ?play=1 from its URL, so `chromium --dump-dom
 
 from __future__ import annotations
 
-import html
+import base64
 import json
 import re
-import shutil
-import subprocess
 
 import numpy as np
 import pytest
-from PIL import Image
 
+from browser import Browser, player_state, screenshot
 from swarm.viz import render
 from swarm.viz.scene import make_layout
 
 SIZE = (640, 480)
-
-
-def chromium() -> str:
-    path = shutil.which("chromium")
-    if path is None:
-        pytest.fail("the HTML player tests need Debian's chromium browser: apt-get install -y chromium")
-    return path
-
-
-def run_chromium(tmp_path, page, query: str, *mode: str) -> str:
-    # A profile folder per run: parallel or repeated runs never share (or lock) one.
-    command = [chromium(), "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
-               f"--user-data-dir={tmp_path / 'profile'}", "--virtual-time-budget=3000", *mode,
-               f"{page.resolve().as_uri()}{query}"]
-    result = subprocess.run(command, capture_output=True, text=True, timeout=60)
-    assert result.returncode == 0, result.stderr[-2000:]
-    return result.stdout
-
-
-def player_state(tmp_path, page, query: str = "") -> dict:
-    dom = run_chromium(tmp_path, page, query, "--dump-dom")
-    match = re.search(r'<output id="state"[^>]*>(.*?)</output>', dom, re.S)
-    assert match and match.group(1), "the player did not write its state; did its script fail?"
-    return json.loads(html.unescape(match.group(1)))
-
-
-def screenshot(tmp_path, page, query: str = "", name: str = "shot.png") -> np.ndarray:
-    out = tmp_path / name
-    run_chromium(tmp_path, page, query, f"--screenshot={out}", "--window-size=1000,800", "--hide-scrollbars")
-    with Image.open(out) as image:
-        return np.asarray(image.convert("RGB"))
 
 
 @pytest.fixture
@@ -70,10 +37,38 @@ def test_page_is_self_contained(page):
         assert element in text
 
 
-def test_positions_are_embedded_in_decimetres(page, replay):
-    data = embedded_data(page.read_text())
-    assert len(data["pos"]) == 50 and all(isinstance(v, int) for v in data["pos"][0])
-    np.testing.assert_allclose(np.array(data["pos"][7]).reshape(6, 3) / 10, replay["pos"][7], atol=0.051)
+def decoded(track: dict) -> np.ndarray:
+    dtype = {"Uint8Array": "<u1", "Uint16Array": "<u2", "Int16Array": "<i2", "Float64Array": "<f8"}[track["type"]]
+    return np.frombuffer(base64.b64decode(track["data"]), dtype=dtype)
+
+
+def test_tracks_are_embedded_as_binary_arrays(page, replay):
+    tracks = embedded_data(page.read_text())["tracks"]
+    pos = tracks["pos"]
+    assert pos["type"] == "Uint16Array" and len(decoded(pos)) == 50 * 6 * 3
+    metres = np.asarray(pos["origin"]) + decoded(pos).reshape(50, 6, 3) * np.asarray(pos["step"])
+    live = replay["alive"]
+    np.testing.assert_allclose(metres[live], replay["pos"][live], atol=max(pos["step"]) / 2 + 1e-9)
+    alive = np.unpackbits(decoded(tracks["alive"]), bitorder="little")[:50 * 6].reshape(50, 6)
+    np.testing.assert_array_equal(alive.astype(bool), live)
+    np.testing.assert_allclose(decoded(tracks["yaw"]) * tracks["yaw"]["scale"], replay["att"][:, :, 2].ravel(),
+                               atol=0.5e-4 + 1e-9)
+    np.testing.assert_array_equal(decoded(tracks["t"]), replay["t"])
+
+
+def test_the_browser_decodes_the_replays_tracks(page, replay, tmp_path):
+    with Browser(tmp_path / "profile", page) as browser:
+        pos = np.array(browser.evaluate(
+            "Array.from({length: 50}, (_, f) => Array.from({length: 6}, (_, i) => swarmPlayer.positionOf(f, i)))"))
+        alive = np.array(browser.evaluate(
+            "Array.from({length: 50}, (_, f) => Array.from({length: 6}, (_, i) => swarmPlayer.aliveAt(f, i)))"))
+        yaw = np.array(browser.evaluate(
+            "Array.from({length: 50}, (_, f) => Array.from({length: 6}, (_, i) => swarmPlayer.yawOf(f, i)))"))
+    step = max(embedded_data(page.read_text())["tracks"]["pos"]["step"])
+    live = replay["alive"]
+    np.testing.assert_array_equal(alive, live)
+    np.testing.assert_allclose(pos[live], replay["pos"][live], atol=step / 2 + 1e-9)
+    np.testing.assert_allclose(yaw, replay["att"][:, :, 2], atol=0.5e-4 + 1e-9)
 
 
 def test_names_cannot_break_out_of_the_page(replay, tmp_path):

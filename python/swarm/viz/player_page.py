@@ -1,23 +1,31 @@
 """The HTML replay player: one page, its script inline, the replay data inserted by swarm.viz.web.
 
-Kept as a Python string rather than a package data file so that it ships with the module whatever the
-packaging configuration. It needs nothing from the network, so a saved .html works offline.
+Kept as Python strings rather than package data files so that it ships with the module whatever the
+packaging configuration. It needs nothing from the network, so a saved .html works offline. The script is
+one function in three parts: this file's core (data, views, controls, playback), swarm.viz.player_flat
+(the top and side views, header and legend) and swarm.viz.player_3d (the perspective and chase views).
 
-URL options (for sharing a moment, and used by the tests): ?seek=N|end, follow=AGENT, zoom=Z, play=1.
-The player's state is in window.swarmPlayer and, as JSON, in the hidden #state element.
+URL options (for sharing a moment, and used by the tests): ?seek=N|end, follow=AGENT, zoom=Z, centre=X,Y,
+fit=0|1, view=2d|3d|chase, azimuth=DEG, elevation=DEG, play=1. The player's state is in window.swarmPlayer
+and, as JSON, in the hidden #state element.
 """
 
-PAGE = r"""<!doctype html>
+from swarm.viz.player_3d import SCRIPT as SCRIPT_3D
+from swarm.viz.player_flat import SCRIPT as SCRIPT_FLAT
+
+HTML = r"""<!doctype html>
 <html lang="en">
 <head>
 <meta charset="utf-8">
 <title>__TITLE__</title>
 <style>
   body { font: 13px sans-serif; margin: 8px; background: #f4f4f1; color: #191919; }
-  #controls { display: flex; gap: 10px; align-items: center; margin-bottom: 6px; width: __WIDTH__px; }
-  #scrub { flex: 1; }
+  #controls { display: flex; flex-wrap: wrap; gap: 4px 10px; align-items: center; margin-bottom: 6px;
+              width: __WIDTH__px; }
+  #scrub { flex: 1; min-width: 120px; }
   #play { width: 5em; }
-  canvas { display: block; }
+  #zoom { display: inline-block; min-width: 3.5em; text-align: center; }
+  canvas { display: block; cursor: grab; touch-action: none; }
 </style>
 </head>
 <body>
@@ -28,11 +36,12 @@ PAGE = r"""<!doctype html>
     <option value="0.25">0.25x</option><option value="0.5">0.5x</option><option value="1" selected>1x</option>
     <option value="2">2x</option><option value="4">4x</option><option value="8">8x</option>
   </select></label>
-  <label>follow <select id="follow"><option value="-1">none</option></select></label>
-  <label>zoom <select id="zoom">
-    <option value="1" selected>1x</option><option value="2">2x</option><option value="4">4x</option>
-    <option value="8">8x</option><option value="16">16x</option>
+  <label>view <select id="view">
+    <option value="2d" selected>top + side</option><option value="3d">3-D</option><option value="chase">chase</option>
   </select></label>
+  <label>follow <select id="follow"><option value="-1">none</option></select></label>
+  <span>zoom <button id="zoomOut" type="button" aria-label="zoom out">&minus;</button><output id="zoom">1x</output><button id="zoomIn" type="button" aria-label="zoom in">+</button></span>
+  <label title="keep every live agent in view"><input id="fit" type="checkbox"> fit</label>
 </div>
 <canvas id="canvas" width="__WIDTH__" height="__HEIGHT__"></canvas>
 <output id="state" hidden></output>
@@ -40,13 +49,45 @@ PAGE = r"""<!doctype html>
 <script>
 "use strict";
 (() => {
+__CORE__
+__FLAT__
+__3D__
+__CONTROLS__
+})();
+</script>
+</body>
+</html>
+"""
+
+CORE = r"""
   const D = JSON.parse(document.getElementById("replay-data").textContent);
   const $ = (id) => document.getElementById(id);
-  const ui = { play: $("play"), scrub: $("scrub"), speed: $("speed"), follow: $("follow"), zoom: $("zoom"),
-               state: $("state") };
+  const ui = { play: $("play"), scrub: $("scrub"), speed: $("speed"), view: $("view"), follow: $("follow"),
+               zoomIn: $("zoomIn"), zoomOut: $("zoomOut"), zoom: $("zoom"), fit: $("fit"), state: $("state") };
   const canvas = $("canvas"), ctx = canvas.getContext("2d");
   const L = D.layout, C = D.colours, ext = D.extents;
-  const nFrames = D.t.length, nAgents = D.team.length;
+
+  // Tracks are base64 of little-endian binary arrays (the byte order of every browser's TypedArrays).
+  const ARRAYS = { Uint8Array, Uint16Array, Int16Array, Int32Array, Float64Array };
+  function decode(track) {
+    const text = atob(track.data), bytes = new Uint8Array(text.length);
+    for (let k = 0; k < text.length; k++) bytes[k] = text.charCodeAt(k);
+    return new ARRAYS[track.type](bytes.buffer);
+  }
+  const TR = D.tracks, POS = decode(TR.pos), YAW = decode(TR.yaw), ALIVE = decode(TR.alive), T = decode(TR.t);
+  const TALLY = decode(D.tally), Q0 = TR.pos.origin, QS = TR.pos.step;
+  const nFrames = T.length, nAgents = D.team.length, nTeams = D.teams.length;
+  const posOf = (f, i) => {
+    const k = 3 * (f * nAgents + i);
+    return [Q0[0] + POS[k] * QS[0], Q0[1] + POS[k + 1] * QS[1], Q0[2] + POS[k + 2] * QS[2]];
+  };
+  const yawOf = (f, i) => YAW[f * nAgents + i] * TR.yaw.scale;
+  const aliveAt = (f, i) => { const b = f * nAgents + i; return ((ALIVE[b >> 3] >> (b & 7)) & 1) === 1; };
+  const dm = (a, k) => [a[k] / 10, a[k + 1] / 10, a[k + 2] / 10];  // event positions are decimetres
+
+  // Above this many agents the page opens fitted to the live agents rather than to the whole field.
+  const FIT_ABOVE = 200;
+  const MIN_ZOOM = 0.25, MAX_ZOOM = 4096, MIN_FIT_M = 50, FIT_MARGIN = 1.15;
   const fitScale = Math.min(L.top[2] / (ext.x[1] - ext.x[0]), L.top[3] / (ext.y[1] - ext.y[0]));
   const zScale = L.side[3] / (ext.z[1] - ext.z[0]);
   const home = [(ext.x[0] + ext.x[1]) / 2, (ext.y[0] + ext.y[1]) / 2];
@@ -54,15 +95,13 @@ PAGE = r"""<!doctype html>
   const decimals = Math.min(3, Math.max(1, Math.ceil(-Math.log10(D.frameDt))));
   const rgb = (c) => `rgb(${c[0]},${c[1]},${c[2]})`;
   const font = (scale) => `${Math.round(D.fontPx * scale)}px sans-serif`;
+  const clampZoom = (z) => Math.min(MAX_ZOOM, Math.max(MIN_ZOOM, z));
 
   const player = { frame: 0, nFrames, drawnAgents: 0, playing: false, follow: -1, zoom: 1, centre: home,
-                   seek, play, pause };
+                   fit: nAgents > FIT_ABOVE, view: "2d", azimuth: -60, elevation: 35, ready: false,
+                   seek, play, pause, positionOf: posOf, aliveAt, yawOf };
   window.swarmPlayer = player;
-
-  // Positions are integer decimetres and yaw integer centiradians in the data, to keep the file small.
-  const posOf = (f, i) => [D.pos[f][3 * i] / 10, D.pos[f][3 * i + 1] / 10, D.pos[f][3 * i + 2] / 10];
-  const aliveAt = (f, i) => D.alive[f].charCodeAt(i) === 49;  // "1"
-  const dm = (a, k) => [a[k] / 10, a[k + 1] / 10, a[k + 2] / 10];
+  let pan = home.slice();  // the view centre when nothing is followed and fit is off
 
   function altitudeColour(z) {
     const u = Math.min(1, Math.max(0, (z - ext.z[0]) / (ext.z[1] - ext.z[0]))) * (D.colormap.length - 1);
@@ -79,24 +118,46 @@ PAGE = r"""<!doctype html>
     return ticks;
   }
 
-  // The followed agent's position, or where it was last seen alive; otherwise the whole-field centre.
-  function viewCentre(f) {
-    if (player.follow < 0) return home;
-    for (let g = f; g >= 0; g--) if (aliveAt(g, player.follow)) return posOf(g, player.follow).slice(0, 2);
-    return home;
+  function liveAgents(f) {
+    const live = [];
+    for (let i = 0; i < nAgents; i++) if (aliveAt(f, i)) live.push(i);
+    return live;
   }
 
-  function makeView(f) {
-    const c = viewCentre(f), s = fitScale * player.zoom;
-    return {
-      centre: c,
-      top: (x, y) => [L.top[0] + L.top[2] / 2 + (x - c[0]) * s, L.top[1] + L.top[3] / 2 - (y - c[1]) * s],
-      side: (x, z) => [L.side[0] + L.side[2] / 2 + (x - c[0]) * s,
-                       L.side[1] + L.side[3] - (z - ext.z[0]) * zScale],
-      xRange: [c[0] - L.top[2] / 2 / s, c[0] + L.top[2] / 2 / s],
-      yRange: [c[1] - L.top[3] / 2 / s, c[1] + L.top[3] / 2 / s],
-      scale: s,
-    };
+  // The followed agent's position, or where it was last seen alive.
+  function followedPosition(f) {
+    for (let g = f; g >= 0; g--) if (aliveAt(g, player.follow)) return posOf(g, player.follow);
+    return null;
+  }
+
+  // The box around the live agents at frame f, and the zoom that puts it in the top view with a margin.
+  function fitted(f) {
+    const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
+    for (const i of liveAgents(f)) {
+      const p = posOf(f, i);
+      for (let a = 0; a < 3; a++) { lo[a] = Math.min(lo[a], p[a]); hi[a] = Math.max(hi[a], p[a]); }
+    }
+    if (lo[0] > hi[0]) return { centre: home, zoom: 1, middle: [home[0], home[1], (ext.z[0] + ext.z[1]) / 2] };
+    const w = Math.max(hi[0] - lo[0], MIN_FIT_M), h = Math.max(hi[1] - lo[1], MIN_FIT_M);
+    const middle = [0, 1, 2].map((a) => (lo[a] + hi[a]) / 2);
+    return { centre: middle.slice(0, 2), middle,
+             zoom: clampZoom(Math.min(L.top[2] / w, L.top[3] / h) / FIT_MARGIN / fitScale) };
+  }
+
+  // Where the views look at frame f: fit sets the zoom (and the centre), a followed agent the centre.
+  function lookAt(f) {
+    let centre = pan, middle = [pan[0], pan[1], (ext.z[0] + ext.z[1]) / 2];
+    if (player.fit) {
+      const box = fitted(f);
+      setZoom(box.zoom);
+      pan = centre = box.centre;
+      middle = box.middle;
+    }
+    if (player.follow >= 0) {
+      const p = followedPosition(f);
+      if (p) { centre = p.slice(0, 2); middle = p; }
+    }
+    return { centre, middle };
   }
 
   function line(a, b, colour, width) {
@@ -104,8 +165,13 @@ PAGE = r"""<!doctype html>
     ctx.beginPath(); ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]); ctx.stroke();
   }
 
-  function cross(p, r) { line([p[0] - r, p[1] - r], [p[0] + r, p[1] + r], C.kill, 2);
-                         line([p[0] - r, p[1] + r], [p[0] + r, p[1] - r], C.kill, 2); }
+  // A kill marker: a cross in the victim team's colour over a black one twice as wide.
+  function cross(p, r, colour) {
+    for (const [c, w] of [[C.kill, 4], [colour, 2]]) {
+      line([p[0] - r, p[1] - r], [p[0] + r, p[1] + r], c, w);
+      line([p[0] - r, p[1] + r], [p[0] + r, p[1] - r], c, w);
+    }
+  }
 
   function square(p, r) { ctx.strokeStyle = rgb(C.collision); ctx.lineWidth = 2;
                           ctx.strokeRect(p[0] - r, p[1] - r, 2 * r, 2 * r); }
@@ -129,141 +195,63 @@ PAGE = r"""<!doctype html>
     ctx.strokeStyle = rgb(C.border); ctx.lineWidth = 1; ctx.strokeRect(rect[0], rect[1], rect[2], rect[3]);
   }
 
-  function drawTop(f, v) {
-    const top = L.top;
-    for (const x of niceTicks(v.xRange[0], v.xRange[1], 5)) {
-      const px = v.top(x, 0)[0];
-      line([px, top[1]], [px, top[1] + top[3]], C.grid, 1);
-      text(String(x), px + 2, top[1] + top[3] - D.fontPx - 2, C.muted, 0.8);
+  // Kill lines shown at frame f, as [kill, shooter end, victim end]: the shooter end follows the shooter
+  // while it lives, so the line ends on its glyph.
+  function killLines(f) {
+    const shown = [];
+    for (const k of D.kills) {
+      if (k[0] > f || f >= k[1]) continue;
+      shown.push([k, aliveAt(f, k[2]) ? posOf(f, k[2]) : dm(k, 8), dm(k, 5)]);
     }
-    for (const y of niceTicks(v.yRange[0], v.yRange[1], 5)) {
-      const py = v.top(0, y)[1];
-      line([top[0], py], [top[0] + top[2], py], C.grid, 1);
-      // The bottom row is left to the x labels.
-      if (py < top[1] + top[3] - 2 * D.fontPx) text(String(y), top[0] + 2, py + 1, C.muted, 0.8);
-    }
-    D.teams.forEach((team, k) => {
-      const c = v.top(team.base[0], team.base[1]), r = Math.max(3, team.radius * v.scale);
-      ctx.beginPath(); ctx.arc(c[0], c[1], r, 0, 2 * Math.PI);
-      ctx.fillStyle = rgb(team.colour.map((ch) => Math.round(255 - (255 - ch) * 0.2))); ctx.fill();
-      ctx.strokeStyle = rgb(team.colour); ctx.lineWidth = 2; ctx.stroke();
-      if (D.baseHits.some((h) => h[2] === k && h[0] <= f && f < h[1])) {
-        ctx.beginPath(); ctx.arc(c[0], c[1], r + 4, 0, 2 * Math.PI);
-        ctx.strokeStyle = rgb(C.baseFlash); ctx.lineWidth = 4; ctx.stroke();
+    return shown;
+  }
+
+  // Glyphs shrink where agents crowd: 0.4 of the median pixel distance to the nearest other agent, between
+  // 1.5 px and the full radius. At most 256 agents are measured (against all), so large swarms stay fast.
+  function glyphRadius(points) {
+    if (points.length < 2) return radius;
+    const stride = Math.ceil(points.length / 256), nearest = [];
+    for (let a = 0; a < points.length; a += stride) {
+      let best = Infinity;
+      for (let b = 0; b < points.length; b++) {
+        if (b === a) continue;
+        const dx = points[a][0] - points[b][0], dy = points[a][1] - points[b][1];
+        best = Math.min(best, dx * dx + dy * dy);
       }
-    });
-    drawEvents(f, (p) => v.top(p[0], p[1]));
-    let drawn = 0;
-    const live = [];
-    for (let i = 0; i < nAgents; i++) if (aliveAt(f, i)) live.push([i, posOf(f, i)]);
-    live.sort((a, b) => a[1][2] - b[1][2]);  // lowest first, so higher agents are on top
-    for (const [i, p] of live) {
-      const c = v.top(p[0], p[1]), yaw = D.yaw[f][i] / 100, team = D.teams[D.team[i]].colour;
-      line(c, [c[0] + 2.6 * radius * Math.cos(yaw), c[1] - 2.6 * radius * Math.sin(yaw)], team, 2);
-      ctx.beginPath(); ctx.arc(c[0], c[1], radius, 0, 2 * Math.PI);
-      ctx.fillStyle = altitudeColour(p[2]); ctx.fill();
-      ctx.strokeStyle = rgb(team); ctx.lineWidth = i === player.follow ? 3 : 2; ctx.stroke();
-      drawn++;
+      nearest.push(Math.sqrt(best));
     }
-    title("top view (x-y)", top);
-    return drawn;
+    nearest.sort((p, q) => p - q);
+    return Math.min(radius, Math.max(1.5, 0.4 * nearest[nearest.length >> 1]));
   }
 
-  function drawSide(f, v) {
-    const side = L.side;
-    for (const x of niceTicks(v.xRange[0], v.xRange[1], 5)) {
-      const px = v.side(x, 0)[0];
-      line([px, side[1]], [px, side[1] + side[3]], C.grid, 1);
-    }
-    for (const z of niceTicks(ext.z[0], ext.z[1], 3)) {
-      if (z <= ext.z[0]) continue;
-      const pz = v.side(0, z)[1];
-      line([side[0], pz], [side[0] + side[2], pz], C.grid, 1);
-      text(String(z), side[0] + 2, pz - D.fontPx * 0.8 - 1, C.muted, 0.8);
-    }
-    const ground = v.side(0, 0)[1];
-    line([side[0], ground], [side[0] + side[2], ground], C.ground, 2);
-    for (const team of D.teams) {
-      const c = v.side(team.base[0], team.base[2]);
-      ctx.beginPath();
-      const rx = Math.max(3, team.radius * v.scale), rz = Math.max(3, team.radius * zScale);
-      ctx.ellipse(c[0], c[1], rx, rz, 0, Math.PI, 2 * Math.PI);
-      ctx.strokeStyle = rgb(team.colour); ctx.lineWidth = 2; ctx.stroke();
-    }
-    drawEvents(f, (p) => v.side(p[0], p[2]));
-    for (let i = 0; i < nAgents; i++) {
-      if (!aliveAt(f, i)) continue;
-      const p = posOf(f, i), c = v.side(p[0], p[2]);
-      ctx.beginPath(); ctx.arc(c[0], c[1], radius - 1, 0, 2 * Math.PI);
-      ctx.fillStyle = rgb(D.teams[D.team[i]].colour); ctx.fill();
-    }
-    title("side view (x-z)", side);
-  }
-
-  // Kills, collisions and shots in one view; `project` maps a world point to that view's pixels.
-  function drawEvents(f, project) {
-    for (const k of D.kills) if (k[0] <= f) cross(project(dm(k, 1)), radius + 1);
-    for (const k of D.collisions) if (k[0] <= f) square(project(dm(k, 1)), radius + 1);
-    const shown = D.shots.filter((s) => s[0] <= f && f < s[1]).sort((a, b) => a[2] - b[2]);  // hits on top
-    for (const s of shown) {
-      line(project(dm(s, 3)), project(dm(s, 6)), s[2] ? C.shotHit : C.shotMiss, s[2] ? 2 : 1);
+  // One agent glyph: altitude fill, team outline and a heading tick; below 3 px the fill is the team colour,
+  // since an altitude colour that small only hides which side the agent is on.
+  function glyph(c, r, yaw, i, z) {
+    const team = D.teams[D.team[i]].colour;
+    if (yaw !== null) line(c, [c[0] + 2.6 * r * Math.cos(yaw), c[1] - 2.6 * r * Math.sin(yaw)], team, r < 3 ? 1 : 2);
+    ctx.beginPath(); ctx.arc(c[0], c[1], r, 0, 2 * Math.PI);
+    ctx.fillStyle = r < 3 ? rgb(team) : altitudeColour(z); ctx.fill();
+    if (r >= 3 || i === player.follow) {
+      ctx.strokeStyle = rgb(i === player.follow ? C.text : team); ctx.lineWidth = i === player.follow ? 3 : 2;
+      ctx.stroke();
     }
   }
+"""
 
-  function drawHeader(f) {
-    const h = L.header, y = h[1] + (h[3] - D.fontPx) / 2;
-    let x = h[0];
-    x += text(`${D.mission}   t = ${D.t[f].toFixed(decimals)} s   frame ${f + 1}/${nFrames}   `, x, y, C.text, 1);
-    D.teams.forEach((team, k) => {
-      let alive = 0, total = 0;
-      for (let i = 0; i < nAgents; i++) if (D.team[i] === k) { total++; if (aliveAt(f, i)) alive++; }
-      x += text(`${team.name} ${alive}/${total}   `, x, y, team.colour, 1);
-    });
-  }
-
-  function drawLegend() {
-    const g = L.legend, px = D.fontPx, barW = Math.max(8, px * 0.8), barH = Math.floor(g[3] * 0.42);
-    const barY = g[1] + 1.6 * px;
-    text("altitude (m)", g[0], g[1], C.text, 0.8);
-    for (let row = 0; row < barH; row++) {
-      const z = ext.z[0] + (1 - row / Math.max(barH - 1, 1)) * (ext.z[1] - ext.z[0]);
-      ctx.fillStyle = altitudeColour(z); ctx.fillRect(g[0], barY + row, barW, 1);
-    }
-    ctx.strokeStyle = rgb(C.border); ctx.lineWidth = 1; ctx.strokeRect(g[0], barY, barW, barH);
-    for (const z of niceTicks(ext.z[0], ext.z[1], 4)) {
-      const ty = barY + (1 - (z - ext.z[0]) / (ext.z[1] - ext.z[0])) * (barH - 1);
-      text(String(z), g[0] + barW + 5, ty - px * 0.45, C.muted, 0.8);
-    }
-    const r = radius + 1;
-    let y = barY + barH + px;
-    const keys = [["hit", (p) => line([p[0] - r, p[1]], [p[0] + r, p[1]], C.shotHit, 2)],
-                  ["miss", (p) => line([p[0] - r, p[1]], [p[0] + r, p[1]], C.shotMiss, 1)],
-                  ["kill", (p) => cross(p, r)], ["collision", (p) => square(p, r)]];
-    for (const [label, key] of keys) {
-      key([g[0] + r, y + px * 0.45]); text(label, g[0] + 3 * r, y, C.text, 0.8); y += px * 1.3;
-    }
-    for (const team of D.teams) {
-      ctx.beginPath(); ctx.arc(g[0] + r, y + r, r, 0, 2 * Math.PI);
-      ctx.strokeStyle = rgb(team.colour); ctx.lineWidth = 2; ctx.stroke();
-      text(team.name, g[0] + 3 * r, y, team.colour, 0.8); y += px * 1.3;
-    }
-  }
-
+CONTROLS = r"""
   function draw() {
-    const f = player.frame, v = makeView(f);
+    const f = player.frame, look = lookAt(f);
     ctx.fillStyle = rgb(C.background); ctx.fillRect(0, 0, canvas.width, canvas.height);
-    let drawn = 0;
-    inPanel(L.top, () => { drawn = drawTop(f, v); });
-    inPanel(L.side, () => drawSide(f, v));
+    const drawn = player.view === "2d" ? drawFlat(f, look) : draw3d(f, look);
     drawHeader(f);
     drawLegend();
-    player.drawnAgents = drawn;
-    player.centre = v.centre;
+    Object.assign(player, drawn, { centre: look.centre });
     ui.scrub.value = String(f);
     const box = canvas.getBoundingClientRect();  // where the drawing is on the page, for screenshots
-    ui.state.textContent = JSON.stringify({ frame: f, nFrames, drawnAgents: drawn, t: D.t[f],
-                                            follow: player.follow, zoom: player.zoom, centre: v.centre,
-                                            canvas: [box.left, box.top, box.width, box.height] });
+    const followPos = player.follow >= 0 ? followedPosition(f) : null;
+    ui.state.textContent = JSON.stringify({
+      frame: f, nFrames, t: T[f], view: player.view, follow: player.follow, followPos, zoom: player.zoom,
+      fit: player.fit, centre: look.centre, canvas: [box.left, box.top, box.width, box.height], ...drawn });
   }
 
   function seek(i) {
@@ -300,18 +288,72 @@ PAGE = r"""<!doctype html>
   }
 
   function setZoom(z) {
-    player.zoom = z > 0 ? z : 1;
-    const listed = [...ui.zoom.options].some((o) => Number(o.value) === player.zoom);
-    if (!listed) ui.zoom.add(new Option(`${player.zoom}x`, player.zoom));  // e.g. ?zoom=3
-    ui.zoom.value = String(player.zoom);
+    player.zoom = clampZoom(Number.isFinite(z) && z > 0 ? z : 1);
+    ui.zoom.textContent = `${+player.zoom.toPrecision(3)}x`;
   }
+
+  function setFit(on) { player.fit = on; ui.fit.checked = on; }
+
+  // The chase camera needs an agent (the followed one, else the first alive) and keeps its own distance.
+  function setView(name) {
+    player.view = ["2d", "3d", "chase"].includes(name) ? name : "2d";
+    if (player.view === "chase") {
+      if (player.follow < 0) setFollow(liveAgents(player.frame)[0] ?? 0);
+      setFit(false);
+    }
+    ui.view.value = player.view;
+  }
+
+  // Zooming by a factor keeps the world point under the cursor in place (top view, nothing followed).
+  function zoomBy(factor, at) {
+    const old = fitScale * player.zoom;
+    setFit(false);
+    setZoom(player.zoom * factor);
+    const top = L.top, s = fitScale * player.zoom;
+    if (at && player.view === "2d" && player.follow < 0 && at[0] >= top[0] && at[0] <= top[0] + top[2]
+        && at[1] >= top[1] && at[1] <= top[1] + top[3]) {
+      const dx = at[0] - (top[0] + top[2] / 2), dy = at[1] - (top[1] + top[3] / 2);
+      pan = [pan[0] + dx / old - dx / s, pan[1] - dy / old + dy / s];
+    }
+    draw();
+  }
+
+  // Dragging pans the top view (and stops following) or turns the 3-D camera.
+  function dragBy(dx, dy) {
+    if (player.view === "2d") {
+      pan = player.centre.slice();
+      setFollow(-1); setFit(false);
+      const s = fitScale * player.zoom;
+      pan = [pan[0] - dx / s, pan[1] + dy / s];
+    } else {
+      if (player.view === "3d") player.azimuth = (player.azimuth - 0.4 * dx) % 360;
+      player.elevation = Math.min(89, Math.max(2, player.elevation + 0.4 * dy));
+    }
+    draw();
+  }
+
+  const canvasPoint = (e) => { const b = canvas.getBoundingClientRect(); return [e.clientX - b.left, e.clientY - b.top]; };
+  let dragging = null;
+  canvas.addEventListener("wheel", (e) => { e.preventDefault(); zoomBy(Math.exp(-e.deltaY / 500), canvasPoint(e)); },
+                          { passive: false });
+  canvas.addEventListener("pointerdown", (e) => { dragging = [e.clientX, e.clientY]; canvas.setPointerCapture(e.pointerId); });
+  canvas.addEventListener("pointermove", (e) => {
+    if (!dragging) return;
+    const dx = e.clientX - dragging[0], dy = e.clientY - dragging[1];
+    dragging = [e.clientX, e.clientY];
+    if (dx || dy) dragBy(dx, dy);
+  });
+  canvas.addEventListener("pointerup", () => { dragging = null; });
 
   D.team.forEach((k, i) => ui.follow.add(new Option(`${i}: ${D.teams[k].name} ${D.kind[i]}`, String(i))));
   ui.scrub.max = String(nFrames - 1);
   ui.play.addEventListener("click", () => (player.playing ? pause() : play()));
   ui.scrub.addEventListener("input", () => { pause(); seek(ui.scrub.value); });
+  ui.view.addEventListener("change", () => { setView(ui.view.value); draw(); });
   ui.follow.addEventListener("change", () => { setFollow(Number(ui.follow.value)); draw(); });
-  ui.zoom.addEventListener("change", () => { setZoom(Number(ui.zoom.value)); draw(); });
+  ui.zoomIn.addEventListener("click", () => zoomBy(1.5));
+  ui.zoomOut.addEventListener("click", () => zoomBy(1 / 1.5));
+  ui.fit.addEventListener("change", () => { setFit(ui.fit.checked); draw(); });
   document.addEventListener("keydown", (e) => {
     if (e.target.tagName === "SELECT") return;
     if (e.key === " ") { e.preventDefault(); player.playing ? pause() : play(); }
@@ -319,13 +361,26 @@ PAGE = r"""<!doctype html>
     if (e.key === "ArrowLeft") { pause(); seek(player.frame - 1); }
   });
 
-  const query = new URLSearchParams(location.search);
-  if (query.has("follow")) setFollow(Number(query.get("follow")));
-  if (query.has("zoom")) setZoom(Number(query.get("zoom")));
+  const query = new URLSearchParams(location.search), number = (key) => Number(query.get(key));
+  setFit(query.has("fit") ? query.get("fit") === "1" : player.fit);
+  if (query.has("follow")) setFollow(number("follow"));
+  if (query.has("zoom")) { setFit(false); setZoom(number("zoom")); }
+  if (query.has("centre")) {
+    const c = query.get("centre").split(",").map(Number);
+    if (c.length === 2 && c.every(Number.isFinite)) { setFit(false); pan = c; }
+  }
+  if (query.has("azimuth") && Number.isFinite(number("azimuth"))) player.azimuth = number("azimuth");
+  if (query.has("elevation") && Number.isFinite(number("elevation"))) {
+    player.elevation = Math.min(89, Math.max(2, number("elevation")));
+  }
+  setView(query.get("view"));
   seek(query.get("seek") === "end" ? nFrames - 1 : query.get("seek"));
+  player.ready = true;
   if (query.get("play") === "1") play();
-})();
-</script>
-</body>
-</html>
 """
+
+
+def page_template() -> str:
+    """The page with __TITLE__, __WIDTH__, __HEIGHT__ and __DATA__ left for swarm.viz.web to fill."""
+    return (HTML.replace("__CORE__", CORE).replace("__FLAT__", SCRIPT_FLAT).replace("__3D__", SCRIPT_3D)
+            .replace("__CONTROLS__", CONTROLS))

@@ -37,6 +37,7 @@ class FrameRenderer:
         draw = ImageDraw.Draw(image)
         self._base_flashes(draw, f)
         self._marks(draw, f)
+        self._kill_lines(draw, f)
         self._shots(draw, f)
         self._agents(draw, f)
         self._header(draw, f)
@@ -84,12 +85,22 @@ class FrameRenderer:
             draw.line([view.top(lay, a[0], a[1]), view.top(lay, b[0], b[1])], fill=colour, width=width)
             draw.line([view.side(lay, a[0], a[2]), view.side(lay, b[0], b[2])], fill=colour, width=width)
 
+    def _kill_lines(self, draw: ImageDraw.ImageDraw, f: int) -> None:
+        # Under the shots: the hit that made the kill lies on the same segment and keeps its own colour.
+        s, lay, view = self.scene, self.layout, self.view
+        kills, a, b = s.kill_lines(f)
+        for k, (ax, ay, az), (bx, by, bz) in zip(kills, a, b):
+            colour = tuple(int(c) for c in s.team_colour[s.kills.killer_team[k]])
+            draw.line([view.top(lay, ax, ay), view.top(lay, bx, by)], fill=colour, width=3)
+            draw.line([view.side(lay, ax, az), view.side(lay, bx, bz)], fill=colour, width=3)
+
     def _marks(self, draw: ImageDraw.ImageDraw, f: int) -> None:
         s, lay, view, r = self.scene, self.layout, self.view, self.radius + 1
-        for x, y, z in s.kills.pos[s.kills.first <= f]:
-            for cx, cy in (view.top(lay, x, y), view.side(lay, x, z)):
-                draw.line([(cx - r, cy - r), (cx + r, cy + r)], fill=KILL, width=2)
-                draw.line([(cx - r, cy + r), (cx + r, cy - r)], fill=KILL, width=2)
+        shown = s.kills.first <= f
+        for (x, y, z), team in zip(s.kills.pos[shown], s.kills.victim_team[shown]):
+            colour = tuple(int(c) for c in s.team_colour[team])
+            for centre in (view.top(lay, x, y), view.side(lay, x, z)):
+                _cross(draw, centre, r, colour)
         for x, y, z in s.collisions.pos[s.collisions.first <= f]:
             for cx, cy in (view.top(lay, x, y), view.side(lay, x, z)):
                 draw.rectangle([cx - r, cy - r, cx + r, cy + r], outline=COLLISION, width=2)
@@ -194,9 +205,9 @@ class FrameRenderer:
         def line(colour, width):
             return lambda d, x, y: d.line([(x - r, y), (x + r, y)], fill=colour, width=width)
 
-        def cross(d, x, y):
-            d.line([(x - r, y - r), (x + r, y + r)], fill=KILL, width=2)
-            d.line([(x - r, y + r), (x + r, y - r)], fill=KILL, width=2)
+        def kill(d, x, y):  # a kill line ending in the victim's cross, grey here: on screen they are team colours
+            d.line([(x - r, y), (x + 0.3 * r, y)], fill=MUTED, width=3)
+            _cross(d, (x + 0.3 * r, y), 0.7 * r, MUTED)
 
         def square(d, x, y):
             d.rectangle([x - r, y - r, x + r, y + r], outline=COLLISION, width=2)
@@ -204,6 +215,13 @@ class FrameRenderer:
         def ring(d, x, y):
             d.ellipse([x - r, y - r, x + r, y + r], outline=BASE_FLASH, width=2)
 
-        return [("hit", line(SHOT_HIT, 2)), ("miss", line(SHOT_MISS, 1)), ("kill", cross), ("collision", square),
+        return [("hit", line(SHOT_HIT, 2)), ("miss", line(SHOT_MISS, 1)), ("kill", kill), ("collision", square),
                 ("base hit", ring)]
 
+
+def _cross(draw: ImageDraw.ImageDraw, centre, r: float, colour) -> None:
+    """A kill marker: a × in `colour` over a black one twice as wide, so it reads on any background."""
+    cx, cy = centre
+    for fill, width in ((KILL, 4), (colour, 2)):
+        draw.line([(cx - r, cy - r), (cx + r, cy + r)], fill=fill, width=width)
+        draw.line([(cx - r, cy + r), (cx + r, cy - r)], fill=fill, width=width)

@@ -16,6 +16,8 @@ import numpy as np
 # engine; without persistence it would be invisible at any frame stride that skips its step.
 SHOT_PERSIST_S = 0.3
 BASE_HIT_PERSIST_S = 1.0
+# A kill's line from the shooter to the victim stays longer than the shot, long enough to see who did it.
+KILL_LINE_PERSIST_S = 1.0
 
 # Altitude colormap: viridis sampled at 9 evenly spaced points, interpolated linearly. Perceptually ordered
 # and readable by colour-blind viewers, and it needs no matplotlib.
@@ -95,10 +97,24 @@ class Shots:
 
 @dataclass(frozen=True)
 class Marks:
-    """Kills and collisions: a marker that stays from its frame to the end, where it happened."""
+    """Collisions: a marker that stays from its frame to the end, where it happened."""
 
     first: np.ndarray  # (K,)
     pos: np.ndarray  # (K,3)
+
+
+@dataclass(frozen=True)
+class Kills:
+    """Each kill's marker (kept to the end, in the victim's team colour) and, for KILL_LINE_PERSIST_S, a line
+    from its shooter (in the shooter's team colour): the engine records both agents of every kill."""
+
+    first: np.ndarray  # (K,) first output frame showing the kill
+    last: np.ndarray  # (K,) first output frame without the line
+    pos: np.ndarray  # (K,3) victim position at the kill
+    victim_team: np.ndarray  # (K,) index into team_names
+    killer: np.ndarray  # (K,) agent row of the shooter
+    killer_pos: np.ndarray  # (K,3) shooter position at the kill
+    killer_team: np.ndarray  # (K,)
 
 
 @dataclass(frozen=True)
@@ -126,7 +142,7 @@ class Scene:
     y_range: tuple[float, float]
     z_range: tuple[float, float]
     shots: Shots
-    kills: Marks
+    kills: Kills
     collisions: Marks
     base_hits: BaseHits
     frame_dt: float  # replay seconds between output frames
@@ -142,6 +158,14 @@ class Scene:
     def counts(self, frame: int) -> np.ndarray:
         """(M,) agents alive per team at an output frame."""
         return np.bincount(self.team_index[self.alive[frame]], minlength=len(self.team_names))
+
+    def kill_lines(self, frame: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(kills, shooter ends (L,3), victim ends (L,3)) of the kill lines shown at an output frame. The
+        shooter end follows the shooter while it lives, so the line ends on its glyph."""
+        k = np.flatnonzero((self.kills.first <= frame) & (frame < self.kills.last))
+        killer = self.kills.killer[k]
+        a = np.where(self.alive[frame, killer][:, None], self.pos[frame, killer], self.kills.killer_pos[k])
+        return k, a, self.kills.pos[k]
 
 
 def _team_groups(replay: dict[str, Any], names: list[str]) -> tuple[tuple[str, ...], ...]:
@@ -182,11 +206,13 @@ def build_scene(replay: dict[str, Any], every: int = 1) -> Scene:
         return np.searchsorted(frame_t, event_t - 1e-9, side="left")
 
     shot_first = first(replay["shot_t"])
+    kill_first = first(replay["kill_t"])
     base_first = first(replay["base_hit_t"])
     team_index = np.array([names.index(str(n)) for n in replay["team"]], dtype=np.int64)
+    killer, victim = replay["kill_killer"], replay["kill_victim"]
     # Each event adds 1 from its first frame on: a difference array over frames, summed up.
     tally = np.zeros((len(rows) + 1, len(names), 2), dtype=np.int64)
-    np.add.at(tally, (first(replay["kill_t"]), team_index[replay["kill_killer"]], 0), 1)
+    np.add.at(tally, (kill_first, team_index[killer], 0), 1)
     np.add.at(tally, (base_first, team_index[replay["base_hit_agent"]], 1), 1)
     tally = np.cumsum(tally, axis=0)[:-1]
     return Scene(
@@ -212,7 +238,15 @@ def build_scene(replay: dict[str, Any], every: int = 1) -> Scene:
             a=at(replay["shot_t"], replay["shot_shooter"]),
             b=at(replay["shot_t"], replay["shot_target"]),
         ),
-        kills=Marks(first=first(replay["kill_t"]), pos=at(replay["kill_t"], replay["kill_victim"])),
+        kills=Kills(
+            first=kill_first,
+            last=kill_first + _persist_frames(KILL_LINE_PERSIST_S, frame_dt),
+            pos=at(replay["kill_t"], victim),
+            victim_team=team_index[victim],
+            killer=killer,
+            killer_pos=at(replay["kill_t"], killer),
+            killer_team=team_index[killer],
+        ),
         collisions=Marks(first=first(replay["collision_t"]), pos=at(replay["collision_t"], replay["collision_a"])),
         base_hits=BaseHits(
             first=base_first,

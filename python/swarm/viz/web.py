@@ -1,7 +1,12 @@
-"""Writing a Scene as one self-contained HTML player (swarm.viz.player_page with the data inlined as JSON)."""
+"""Writing a Scene as one self-contained HTML player: swarm.viz.player_page with the replay inlined.
+
+The per-frame tracks (positions, headings, alive flags, clock) are most of a replay, so they travel as
+base64 of little-endian binary arrays that the page turns into TypedArrays; everything else is JSON.
+"""
 
 from __future__ import annotations
 
+import base64
 import html
 import json
 from pathlib import Path
@@ -9,16 +14,21 @@ from pathlib import Path
 import numpy as np
 
 from swarm.viz import scene as style
-from swarm.viz.player_page import PAGE
+from swarm.viz.player_page import page_template
 from swarm.viz.scene import COLORMAP, Rect, Scene, make_layout
+
+# Positions are uint16 steps across the replay's extents on each axis: 3 cm on a 2 km field, 1.5 m on a
+# 100 km one, finer than a pixel of the whole-field view. Headings are int16 ten-thousandths of a radian.
+POSITION_LEVELS = 65535
+YAW_UNITS_PER_RAD = 10000
 
 
 def html_page(scene: Scene, fps: float, width: int, height: int) -> str:
     data = json.dumps(player_data(scene, fps, width, height), separators=(",", ":"))
     # Inside <script> only "</script" (and "<!--") could end the data early; "<" occurs in JSON only within
-    # strings (mission or team names), where \u003c is the same character.
+    # strings (mission or team names), where \u003c is the same character. Base64 has no "<".
     data = data.replace("<", "\\u003c")
-    return (PAGE.replace("__TITLE__", html.escape(f"swarm replay: {scene.mission}"))
+    return (page_template().replace("__TITLE__", html.escape(f"swarm replay: {scene.mission}"))
             .replace("__WIDTH__", str(width))
             .replace("__HEIGHT__", str(height))
             .replace("__DATA__", data))
@@ -29,17 +39,16 @@ def write_html(scene: Scene, path: Path, fps: float, width: int, height: int) ->
 
 
 def player_data(scene: Scene, fps: float, width: int, height: int) -> dict:
-    """The JSON the player reads. Positions are integer decimetres (0.1 m) and yaw integer centiradians,
-    which keeps a 2,000-step, 70-agent replay to a few megabytes."""
+    """The JSON the player reads; `tracks` holds the binary arrays (layout in docs/replay.md)."""
     layout = make_layout(width, height)
-    decimetres = np.round(scene.pos * 10).astype(np.int64)
-    alive = np.where(scene.alive, "1", "0")
 
-    def dm(points: np.ndarray) -> np.ndarray:
+    def dm(points: np.ndarray) -> np.ndarray:  # event positions: integer decimetres, few enough for JSON
         return np.round(np.asarray(points, dtype=float).reshape(-1, 3) * 10).astype(np.int64)
 
     shots = np.column_stack([scene.shots.first, scene.shots.last, scene.shots.hit.astype(np.int64),
                              dm(scene.shots.a), dm(scene.shots.b)])
+    kills = scene.kills
+    groups = scene.team_groups or tuple(() for _ in scene.team_names)
     return {
         "mission": scene.mission,
         "fps": fps,
@@ -56,21 +65,48 @@ def player_data(scene: Scene, fps: float, width: int, height: int) -> dict:
         },
         "teams": [
             {"name": name, "colour": [int(c) for c in colour], "base": [float(v) for v in base],
-             "radius": float(radius)}
-            for name, colour, base, radius in zip(scene.team_names, scene.team_colour, scene.team_base,
-                                                  scene.team_base_radius)
+             "radius": float(radius), "groups": list(team_groups) if len(team_groups) > 1 else []}
+            for name, colour, base, radius, team_groups in zip(scene.team_names, scene.team_colour,
+                                                                scene.team_base, scene.team_base_radius, groups)
         ],
         "team": scene.team_index.tolist(),
         "kind": scene.kind,
-        "t": np.round(scene.t, 3).tolist(),
-        "pos": decimetres.reshape(scene.n_frames, -1).tolist(),
-        "yaw": np.round(scene.yaw * 100).astype(np.int64).tolist(),
-        "alive": ["".join(row) for row in alive],
+        "tracks": tracks(scene),
+        "tally": _tracks_entry(scene.tally.astype("<i4")),  # (F,M,2): each team's kills and base hits so far
         "shots": shots.tolist(),
-        "kills": np.column_stack([scene.kills.first, dm(scene.kills.pos)]).tolist(),
+        # first, last (line), killer, killer's team, victim's team, victim position, killer position (dm)
+        "kills": np.column_stack([kills.first, kills.last, kills.killer, kills.killer_team, kills.victim_team,
+                                  dm(kills.pos), dm(kills.killer_pos)]).astype(np.int64).tolist(),
         "collisions": np.column_stack([scene.collisions.first, dm(scene.collisions.pos)]).tolist(),
         "baseHits": np.column_stack([scene.base_hits.first, scene.base_hits.last, scene.base_hits.team]).tolist(),
     }
+
+
+def tracks(scene: Scene) -> dict:
+    """Positions (F,N,3) as uint16 steps from `origin` by `step` metres per axis, yaw (F,N) int16, alive
+    (F,N) one bit each (little-endian bit order, frame-major), and the clock (F,) float64."""
+    low = np.array([scene.x_range[0], scene.y_range[0], scene.z_range[0]])
+    high = np.array([scene.x_range[1], scene.y_range[1], scene.z_range[1]])
+    step = (high - low) / POSITION_LEVELS
+    # Positions of gone agents are not drawn; clipping keeps them (and rounding at the edges) in range.
+    levels = np.clip(np.round((scene.pos - low) / step), 0, POSITION_LEVELS).astype("<u2")
+    yaw = np.round(np.angle(np.exp(1j * scene.yaw)) * YAW_UNITS_PER_RAD).astype("<i2")
+    return {
+        "pos": _tracks_entry(levels) | {"origin": low.tolist(), "step": step.tolist()},
+        "yaw": _tracks_entry(yaw) | {"scale": 1 / YAW_UNITS_PER_RAD},
+        "alive": _tracks_entry(np.packbits(scene.alive.ravel(), bitorder="little")),
+        "t": _tracks_entry(scene.t.astype("<f8")),
+    }
+
+
+_TYPED_ARRAYS = {"u1": "Uint8Array", "u2": "Uint16Array", "i2": "Int16Array", "i4": "Int32Array",
+                 "f8": "Float64Array"}
+
+
+def _tracks_entry(array: np.ndarray) -> dict:
+    """{"type": the JS TypedArray, "data": base64 of the array's little-endian bytes}."""
+    return {"type": _TYPED_ARRAYS[array.dtype.str[1:]],
+            "data": base64.b64encode(np.ascontiguousarray(array).tobytes()).decode("ascii")}
 
 
 def _rect(rect: Rect) -> list[float]:
