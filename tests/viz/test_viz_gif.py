@@ -137,3 +137,48 @@ def test_real_time_fps_is_capped(replay, tmp_path):
     validate_replay(replay)
     with Image.open(render(replay, tmp_path / "fast.gif", size=SIZE)) as image:
         assert image.info["duration"] == 20
+
+
+def _segment_pixels(frame: np.ndarray, a, b, colour, lo=0.25, hi=0.75) -> float:
+    """The share of points along the middle of the pixel segment a-b within 1 px of `colour`."""
+    hits = []
+    for u in np.linspace(lo, hi, 25):
+        x, y = (round(a[k] + u * (b[k] - a[k])) for k in range(2))
+        patch = frame[y - 1:y + 2, x - 1:x + 2].astype(int)
+        hits.append(bool((np.abs(patch - np.asarray(colour, int)).max(axis=-1) == 0).any()))
+    return float(np.mean(hits))
+
+
+def test_a_kill_line_joins_the_shooter_to_the_victim_in_the_shooters_colour_for_a_second(gif, replay):
+    from swarm.viz.raster import FrameRenderer
+    from swarm.viz.scene import build_scene
+
+    scene = build_scene(validate_replay(replay))
+    renderer = FrameRenderer(scene, *SIZE)
+    frames = frames_of(gif)
+    blue = replay["team_colour"][0]
+    for k in range(2):
+        first, killer = int(scene.kills.first[k]), int(replay["kill_killer"][k])
+        victim_px = renderer.view.top(renderer.layout, *scene.kills.pos[k, :2])
+        for f in range(first - 2, first + 12):
+            shooter_px = renderer.view.top(renderer.layout, *replay["pos"][f, killer, :2])
+            share = _segment_pixels(frames[f], shooter_px, victim_px, blue)
+            if first <= f < first + 10:
+                assert share > 0.9, f"kill {k} frame {f}: line missing"
+            else:
+                assert share < 0.2, f"kill {k} frame {f}: line drawn outside its second"
+
+
+def test_a_kill_cross_is_in_the_victims_team_colour(gif, replay):
+    from swarm.viz.raster import FrameRenderer
+    from swarm.viz.scene import build_scene
+
+    scene = build_scene(validate_replay(replay))
+    renderer = FrameRenderer(scene, *SIZE)
+    last = frames_of(gif)[-1].astype(int)
+    red = replay["team_colour"][1].astype(int)
+    for x, y, _ in scene.kills.pos:
+        cx, cy = (round(v) for v in renderer.view.top(renderer.layout, x, y))
+        patch = last[cy - 2:cy + 3, cx - 2:cx + 3]
+        assert (np.abs(patch - red).max(axis=-1) == 0).sum() >= 3  # the victim's colour at the centre
+        assert (patch.max(axis=-1) == 0).sum() >= 3  # on a black cross

@@ -9,6 +9,7 @@ from __future__ import annotations
 import base64
 import json
 import re
+import zlib
 
 import numpy as np
 import pytest
@@ -38,8 +39,12 @@ def test_page_is_self_contained(page):
 
 
 def decoded(track: dict) -> np.ndarray:
+    """A track as docs/replay.md describes it: base64, zlib, little-endian; with "row", frame differences."""
     dtype = {"Uint8Array": "<u1", "Uint16Array": "<u2", "Int16Array": "<i2", "Float64Array": "<f8"}[track["type"]]
-    return np.frombuffer(base64.b64decode(track["data"]), dtype=dtype)
+    values = np.frombuffer(zlib.decompress(base64.b64decode(track["data"])), dtype=dtype)
+    if "row" in track:
+        values = np.cumsum(values.reshape(-1, track["row"]), axis=0, dtype=dtype).ravel()  # wraps as encoded
+    return values
 
 
 def test_tracks_are_embedded_as_binary_arrays(page, replay):

@@ -107,3 +107,28 @@ def test_the_running_score_counts_kills_and_base_hits_per_team(replay):
     assert scene.tally[0].tolist() == [[0, 0], [0, 0]]
     assert scene.tally[10].tolist() == [[0, 0], [0, 1]]
     assert scene.tally[-1].tolist() == [[len(replay["kill_t"]), 0], [0, 1]]  # blue made every kill
+
+
+def test_kills_name_both_teams_and_their_line_follows_the_shooter_for_a_second(replay):
+    data = validate_replay(replay)
+    scene = build_scene(data)
+    killer, victim = data["kill_killer"], data["kill_victim"]
+    assert scene.kills.killer.tolist() == killer.tolist()
+    assert scene.kills.killer_team.tolist() == [0, 0] and scene.kills.victim_team.tolist() == [1, 1]  # blue on red
+    first = int(scene.kills.first[0])
+    np.testing.assert_allclose(scene.kills.killer_pos[0], data["pos"][first, killer[0]])
+    # 1 s at dt 0.1 is 10 frames; a stride of 4 keeps it to round(1 / 0.4) = 2 frames.
+    assert scene.kills.last.tolist() == (scene.kills.first + 10).tolist()
+    assert (build_scene(data, 4).kills.last - build_scene(data, 4).kills.first).tolist() == [2, 2]
+    for f in range(scene.n_frames):
+        kills, a, b = scene.kill_lines(f)
+        expected = [k for k in range(2) if scene.kills.first[k] <= f < scene.kills.first[k] + 10]
+        assert kills.tolist() == expected, f"frame {f}"
+        for k, shooter_end, victim_end in zip(kills, a, b):
+            np.testing.assert_allclose(shooter_end, data["pos"][f, killer[k]])  # the shooter, where it is now
+            np.testing.assert_allclose(victim_end, scene.kills.pos[k])
+    # A shooter that is gone leaves its end where it fired from.
+    data["alive"][first + 3:, killer[0]] = False
+    scene = build_scene(data)
+    _, a, _ = scene.kill_lines(first + 5)
+    np.testing.assert_allclose(a[0], scene.kills.killer_pos[0])

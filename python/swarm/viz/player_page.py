@@ -48,7 +48,7 @@ HTML = r"""<!doctype html>
 <script type="application/json" id="replay-data">__DATA__</script>
 <script>
 "use strict";
-(() => {
+(async () => {
 __CORE__
 __FLAT__
 __3D__
@@ -67,15 +67,26 @@ CORE = r"""
   const canvas = $("canvas"), ctx = canvas.getContext("2d");
   const L = D.layout, C = D.colours, ext = D.extents;
 
-  // Tracks are base64 of little-endian binary arrays (the byte order of every browser's TypedArrays).
+  // Tracks are base64 of deflated little-endian binary arrays (the byte order of every browser's
+  // TypedArrays); a track with a "row" holds each frame as its difference from the frame before.
   const ARRAYS = { Uint8Array, Uint16Array, Int16Array, Int32Array, Float64Array };
-  function decode(track) {
-    const text = atob(track.data), bytes = new Uint8Array(text.length);
-    for (let k = 0; k < text.length; k++) bytes[k] = text.charCodeAt(k);
-    return new ARRAYS[track.type](bytes.buffer);
+  async function decode(track) {
+    const text = atob(track.data), packed = new Uint8Array(text.length);
+    for (let k = 0; k < text.length; k++) packed[k] = text.charCodeAt(k);
+    const stream = new Blob([packed]).stream().pipeThrough(new DecompressionStream("deflate"));
+    const array = new ARRAYS[track.type](await new Response(stream).arrayBuffer());
+    if (track.row) for (let k = track.row; k < array.length; k++) array[k] += array[k - track.row];  // wraps like the encoder
+    return array;
   }
-  const TR = D.tracks, POS = decode(TR.pos), YAW = decode(TR.yaw), ALIVE = decode(TR.alive), T = decode(TR.t);
-  const TALLY = decode(D.tally), Q0 = TR.pos.origin, QS = TR.pos.step;
+  if (typeof DecompressionStream === "undefined") {
+    ctx.font = "16px sans-serif";
+    ctx.fillText("This browser cannot unpack the replay: it needs DecompressionStream", 10, 30);
+    ctx.fillText("(Chrome or Edge 80+, Firefox 113+, Safari 16.4+).", 10, 54);
+    return;
+  }
+  const TR = D.tracks;
+  const [POS, YAW, ALIVE, T, TALLY] = await Promise.all([TR.pos, TR.yaw, TR.alive, TR.t, D.tally].map(decode));
+  const Q0 = TR.pos.origin, QS = TR.pos.step;
   const nFrames = T.length, nAgents = D.team.length, nTeams = D.teams.length;
   const posOf = (f, i) => {
     const k = 3 * (f * nAgents + i);

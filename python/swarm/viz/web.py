@@ -1,7 +1,8 @@
 """Writing a Scene as one self-contained HTML player: swarm.viz.player_page with the replay inlined.
 
-The per-frame tracks (positions, headings, alive flags, clock) are most of a replay, so they travel as
-base64 of little-endian binary arrays that the page turns into TypedArrays; everything else is JSON.
+The per-frame tracks (positions, headings, alive flags, clock, score) are most of a replay, so they travel
+as base64 of zlib-deflated little-endian binary arrays that the page inflates (the browser's own
+DecompressionStream) into TypedArrays; everything else is JSON.
 """
 
 from __future__ import annotations
@@ -9,6 +10,7 @@ from __future__ import annotations
 import base64
 import html
 import json
+import zlib
 from pathlib import Path
 
 import numpy as np
@@ -92,8 +94,8 @@ def tracks(scene: Scene) -> dict:
     levels = np.clip(np.round((scene.pos - low) / step), 0, POSITION_LEVELS).astype("<u2")
     yaw = np.round(np.angle(np.exp(1j * scene.yaw)) * YAW_UNITS_PER_RAD).astype("<i2")
     return {
-        "pos": _tracks_entry(levels) | {"origin": low.tolist(), "step": step.tolist()},
-        "yaw": _tracks_entry(yaw) | {"scale": 1 / YAW_UNITS_PER_RAD},
+        "pos": _tracks_entry(levels, by_frame=True) | {"origin": low.tolist(), "step": step.tolist()},
+        "yaw": _tracks_entry(yaw, by_frame=True) | {"scale": 1 / YAW_UNITS_PER_RAD},
         "alive": _tracks_entry(np.packbits(scene.alive.ravel(), bitorder="little")),
         "t": _tracks_entry(scene.t.astype("<f8")),
     }
@@ -103,10 +105,17 @@ _TYPED_ARRAYS = {"u1": "Uint8Array", "u2": "Uint16Array", "i2": "Int16Array", "i
                  "f8": "Float64Array"}
 
 
-def _tracks_entry(array: np.ndarray) -> dict:
-    """{"type": the JS TypedArray, "data": base64 of the array's little-endian bytes}."""
-    return {"type": _TYPED_ARRAYS[array.dtype.str[1:]],
-            "data": base64.b64encode(np.ascontiguousarray(array).tobytes()).decode("ascii")}
+def _tracks_entry(array: np.ndarray, by_frame: bool = False) -> dict:
+    """{"type": the JS TypedArray, "data": base64 of the deflated little-endian bytes}. by_frame: each frame
+    is stored as its difference from the one before (wrapping around like the integer type), and "row" says
+    how many values a frame has: agents move little between frames, so the differences deflate about three
+    times smaller than the values."""
+    entry = {"type": _TYPED_ARRAYS[array.dtype.str[1:]]}
+    if by_frame:
+        entry["row"] = int(np.prod(array.shape[1:]))
+        array = np.diff(array, axis=0, prepend=np.zeros_like(array[:1]))  # integer arithmetic wraps, as in JS
+    entry["data"] = base64.b64encode(zlib.compress(np.ascontiguousarray(array).tobytes(), 6)).decode("ascii")
+    return entry
 
 
 def _rect(rect: Rect) -> list[float]:
