@@ -13,20 +13,6 @@ namespace py = pybind11;
 namespace swarm::bindings {
 namespace {
 
-PluginConfig to_plugin(const py::handle& h) {
-  py::dict d = py::reinterpret_borrow<py::dict>(h);
-  PluginConfig c;
-  c.name = d["name"].cast<std::string>();
-  c.params = d["params"].cast<ParamValues>();
-  return c;
-}
-
-std::vector<PluginConfig> to_plugins(const py::handle& h) {
-  std::vector<PluginConfig> out;
-  for (auto item : py::reinterpret_borrow<py::list>(h)) out.push_back(to_plugin(item));
-  return out;
-}
-
 template <typename T>
 py::array_t<T> as_array(const std::vector<T>& v, std::vector<py::ssize_t> shape) {
   py::array_t<T> a(shape);
@@ -40,64 +26,7 @@ const char* const kEventTypeNames[5] = {"shot", "kill", "ground_collision", "mid
 const char* const kStageNames[kStageCount] = {"sense", "policy", "autonomy", "safety", "control", "motion",
                                               "interactions"};
 
-const char* activation_name(Activation a) {
-  switch (a) {
-    case Activation::Tanh: return "tanh";
-    case Activation::Relu: return "relu";
-    case Activation::Linear: return "linear";
-  }
-  return "?";
-}
-
-MissionConfig to_config(const py::dict& d) {
-  MissionConfig c;
-  c.name = d["name"].cast<std::string>();
-  c.dt = d["dt"].cast<double>();
-  c.duration = d["duration"].cast<double>();
-  c.seed = d["seed"].cast<uint64_t>();
-  c.end_conditions = to_plugins(d["end_conditions"]);
-  for (auto item : d["teams"].cast<py::list>()) {
-    py::dict t = item.cast<py::dict>();
-    TeamConfig team;
-    team.name = t["name"].cast<std::string>();
-    team.colour = t["colour"].cast<std::array<int, 3>>();
-    team.base = t["base"].cast<std::array<double, 3>>();
-    team.base_radius = t["base_radius"].cast<double>();
-    if (t.contains("allies")) team.allies = t["allies"].cast<std::vector<std::string>>();
-    c.teams.push_back(team);
-  }
-  for (auto item : d["groups"].cast<py::list>()) {
-    py::dict g = item.cast<py::dict>();
-    GroupConfig group;
-    if (g.contains("name")) group.name = g["name"].cast<std::string>();
-    group.team = g["team"].cast<std::string>();
-    group.count = g["count"].cast<int>();
-    group.spawn_lo = g["spawn_lo"].cast<std::array<double, 3>>();
-    group.spawn_hi = g["spawn_hi"].cast<std::array<double, 3>>();
-    group.heading = g["heading"].cast<double>();
-    group.speed = g["speed"].cast<double>();
-    group.min_spacing = g["min_spacing"].cast<double>();
-    if (g.contains("enter_time")) group.enter_time = g["enter_time"].cast<double>();
-    if (g.contains("enter_rate")) group.enter_rate = g["enter_rate"].cast<double>();
-    group.motion = to_plugin(g["motion"]);
-    group.controller = to_plugin(g["controller"]);
-    group.autonomy = to_plugin(g["autonomy"]);
-    group.safety = to_plugin(g["safety"]);
-    group.weapon = to_plugin(g["weapon"]);
-    group.policy = g["policy"].cast<std::string>();
-    c.groups.push_back(group);
-  }
-  c.interactions = to_plugins(d["interactions"]);
-  c.metric = to_plugin(d["metric"]);
-  for (auto item : d["policies"].cast<py::list>()) {
-    py::dict p = item.cast<py::dict>();
-    c.policies.push_back({p["name"].cast<std::string>(), p["layers"].cast<std::vector<int>>(),
-                          p["activation"].cast<std::string>(),
-                          p.contains("precision") ? p["precision"].cast<std::string>() : std::string("fp32"),
-                          p.contains("copies") ? p["copies"].cast<int>() : 1});
-  }
-  return c;
-}
+const char* activation_name(Activation a) { return kActivationNames[static_cast<int>(a)]; }
 
 py::list registry_as_python() {
   py::list out;

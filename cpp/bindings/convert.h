@@ -8,8 +8,13 @@
 
 namespace swarm::bindings {
 
-// MissionSpec.engine_config() -> MissionConfig.
+// MissionSpec.engine_config() -> MissionConfig, by the field tables of swarm/config.h (mission.cc).
 MissionConfig to_config(const pybind11::dict& config);
+// The tables as the mission schema: {section: [{name, kind, default, required, min, max, doc, choices,
+// plugin_kind, in_file, sub}]}, for python/swarm/mission/schema.py.
+pybind11::dict mission_schema();
+// A config's tabled values ({run, teams, groups, policies}), as the schema's defaults are written.
+pybind11::dict config_as_python(const MissionConfig& config);
 
 // Every plugin's kind, name, doc, parameter table and pairings.
 pybind11::list registry_as_python();

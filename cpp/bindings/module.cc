@@ -60,12 +60,12 @@ PYBIND11_MODULE(_core, m) {
   py::tuple stages(static_cast<size_t>(kStageCount));
   for (int i = 0; i < kStageCount; ++i) stages[i] = kStageNames[i];
   m.attr("STAGE_NAMES") = stages;
-  py::tuple activations(3);
-  for (int i = 0; i < 3; ++i) activations[i] = activation_name(static_cast<Activation>(i));
-  m.attr("ACTIVATIONS") = activations;
+  m.attr("ACTIVATIONS") = py::make_tuple(kActivationNames[0], kActivationNames[1], kActivationNames[2]);
   m.attr("STAT_NAMES") = stat_names();
   m.attr("PRECISIONS") = py::make_tuple(kPrecisionNames[0], kPrecisionNames[1]);
   m.attr("MAX_TEAMS") = kMaxTeams;
+  m.attr("POSITION_LIMIT") = kPositionLimit;
+  m.attr("MISSION_SCHEMA") = mission_schema();
   m.attr("POLICY_OUTPUTS") = kPolicyOutputs;
   m.attr("BUILD_ISA") = kBuildIsa;
   m.attr("BUILD_SANITIZED") = kBuildSanitized;

@@ -1,11 +1,12 @@
 // _core._testing: hooks for tests and benchmarks into engine internals (the SIMD lane functions, the
-// spatial index, the bare policy forward). Not part of the API.
+// spatial index, the bare policy forward, the mission config as filled). Not part of the API.
 #include <chrono>
 #include <limits>
 
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include "convert.h"
 #include "engine/fast_math.h"
 #include "engine/mlp.h"
 #include "engine/observation.h"
@@ -148,6 +149,8 @@ void bind_testing(py::module_& t) {
     }
     throw std::invalid_argument("unknown kernel '" + name + "' (amx_bf16, avx512_bf16 or fp32)");
   }, py::arg("kernel"), py::arg("seconds") = 0.2, "One core's measured peak GFLOP/s for a kernel's instructions.");
+  t.def("mission_config", [](const py::dict& config) { return config_as_python(to_config(config)); },
+        py::arg("config"), "The field-table values the engine fills from an engine_config() dict, read back.");
   t.def("dense_tanh", [](const FloatArray& x) {
     py::array_t<float> out(x.size());
     for (py::ssize_t i = 0; i < x.size(); ++i) out.mutable_data()[i] = dense_tanh(x.data()[i]);

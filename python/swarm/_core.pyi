@@ -10,6 +10,13 @@ OBS_VERSION: int
 EVENT_TYPES: tuple[str, ...]   # Event::type codes, in order
 STAGE_NAMES: tuple[str, ...]   # the step's timed stages, in order
 ACTIVATIONS: tuple[str, ...]   # Activation codes, in order
+PRECISIONS: tuple[str, ...]    # the policy precisions, fp32 first
+STAT_NAMES: tuple[str, ...]    # score, then TeamStats' counts
+MAX_TEAMS: int
+POSITION_LIMIT: float          # m from the origin, for every position
+# The run, team, entity and policy sections' fields (cpp/include/swarm/config.h): {section: [{name, kind,
+# default, required, min, max, doc, choices, plugin_kind, in_file, sub}]}.
+MISSION_SCHEMA: dict[str, list[dict[str, Any]]]
 
 def plugin_registry() -> list[dict[str, Any]]:
     """Every plugin: {kind, name, doc, params: [{name, type, default, unit, min, max, doc, choices, required,
@@ -86,5 +93,8 @@ class _testing:
                   packed: bool = ...) -> tuple[npt.NDArray[np.int32], npt.NDArray[np.int32]]: ...
     @staticmethod
     def time_policy_forward(model: Model, name: str, params: npt.NDArray[np.float32], n: int, repeats: int) -> float: ...
+    @staticmethod
+    def mission_config(config: dict[str, Any]) -> dict[str, Any]:
+        """{run, teams, groups, policies}: the tabled values the engine fills from an engine_config() dict."""
     @staticmethod
     def dense_tanh(x: npt.NDArray[np.float32]) -> npt.NDArray[np.float32]: ...

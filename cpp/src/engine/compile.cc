@@ -4,6 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "engine/math.h"
 #include "engine/mlp.h"
 #include "engine/observation.h"
 #include "swarm/model.h"
@@ -45,12 +46,14 @@ void add_group(Model& model, const GroupConfig& g) {
     throw std::invalid_argument("entity group '" + group.name + "' has a negative or non-finite enter_time or enter_rate");
   group.begin = model.n_agent;
   group.end = model.n_agent + g.count;
-  group.spawn_lo = vec(g.spawn_lo);
-  group.spawn_hi = vec(g.spawn_hi);
+  group.spawn_lo = {g.spawn.x[0], g.spawn.y[0], g.spawn.z[0]};
+  group.spawn_hi = {g.spawn.x[1], g.spawn.y[1], g.spawn.z[1]};
   // A box whose width is not finite (e.g. +-1e308) draws non-finite positions and breaks every grid.
   if (!(group.spawn_hi - group.spawn_lo).allFinite() || !(group.spawn_lo.array() <= group.spawn_hi.array()).all())
     throw std::invalid_argument("entity group of team '" + g.team + "' has a spawn box that is not finite or not lo <= hi");
-  group.heading = g.heading;
+  // x * (pi / 180), as Python's math.radians rounds it where the mission layer converted before, not
+  // deg2rad's (x * pi) / 180: the same initial headings to the bit (tests/engine/test_determinism.py).
+  group.heading = g.heading_deg * (kPi / 180.0);
   group.speed = g.speed;
   group.min_spacing = g.min_spacing;
   group.motion_name = g.motion.name;

@@ -13,9 +13,6 @@
 
 namespace swarm {
 
-// The policy precisions a mission may ask for, in the order Python lists them (swarm._core.PRECISIONS).
-constexpr const char* kPrecisionNames[2] = {"fp32", "bf16"};
-
 // Used by neural groups that name no policy: SPEC §5's 102-200-200-50-3 tanh, shared by all of them.
 extern const char* const kDefaultPolicyName;
 

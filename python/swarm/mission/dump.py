@@ -7,40 +7,58 @@ import dataclasses
 
 import yaml
 
+from swarm.mission.schema import ENTITY, POLICY, RUN, SPAWN, TEAM, Field
 from swarm.mission.spec import MissionSpec, OptimizeSpec, PluginSpec
+
+# content_hash hashes this YAML and policy files record the hash, so the layout existing missions dump to
+# is frozen: these keys in this order, a tuple of them written only when one differs from its default.
+# A field the schema gains later is written after them, in schema order, only when it differs from its
+# default: adding a field changes no existing mission's hash.
+_LAYOUT = {
+    RUN: ("dt", "duration", "seed", "end_conditions"),
+    TEAM: ("name", "colour", "base", "base_radius", ("allies",)),
+    SPAWN: ("x", "y", "z"),
+    ENTITY: ("name", "team", "count", "spawn", "heading_deg", "speed", "min_spacing", "motion", "controller",
+             "autonomy", ("policy",), ("enter_time", "enter_rate"), ("safety",), ("weapon",)),
+    POLICY: ("name", "layers", "activation", ("precision",)),
+}
 
 
 def _plugin(spec: PluginSpec | None) -> dict | None:
     return None if spec is None else {"plugin": spec.name, **spec.params}
 
 
+def _value(field: Field, value):
+    if field.kind == "plugin":
+        return _plugin(value)
+    if field.kind == "section":
+        return _section(value, field.sub)
+    return list(value) if isinstance(value, tuple) else value
+
+
+def _section(spec, fields: tuple[Field, ...]) -> dict:
+    """One section's keys: its frozen layout, then the fields added since, each only when it is set."""
+    by_name = {f.name: f for f in fields}
+    layout = _LAYOUT[fields]
+    laid_out = {name for entry in layout for name in ((entry,) if isinstance(entry, str) else entry)}
+    out = {}
+    for entry in layout + tuple((f.name,) for f in fields if f.name not in laid_out):
+        always = isinstance(entry, str)
+        names = (entry,) if always else entry
+        if always or any(getattr(spec, n) != by_name[n].default for n in names):
+            out.update((n, _value(by_name[n], getattr(spec, n))) for n in names)
+    return out
+
+
 def to_tree(spec: MissionSpec) -> dict:
-    entities = []
-    for e in spec.entities:
-        entity = {
-            "name": e.name, "team": e.team, "count": e.count,
-            "spawn": {"x": list(e.spawn.x), "y": list(e.spawn.y), "z": list(e.spawn.z)},
-            "heading_deg": e.heading_deg, "speed": e.speed, "min_spacing": e.min_spacing,
-            "motion": _plugin(e.motion), "controller": _plugin(e.controller), "autonomy": _plugin(e.autonomy),
-        }
-        if e.policy:
-            entity["policy"] = e.policy
-        if e.enter_time or e.enter_rate:
-            entity.update(enter_time=e.enter_time, enter_rate=e.enter_rate)
-        for kind in ("safety", "weapon"):
-            if getattr(e, kind) is not None:
-                entity[kind] = _plugin(getattr(e, kind))
-        entities.append(entity)
     return {
         "name": spec.name,
-        "run": {**dataclasses.asdict(spec.run), "end_conditions": list(spec.run.end_conditions)},
-        "teams": [{"name": t.name, "colour": list(t.colour), "base": list(t.base), "base_radius": t.base_radius,
-                   **({"allies": list(t.allies)} if t.allies else {})} for t in spec.teams],
-        "entities": entities,
+        "run": _section(spec.run, RUN),
+        "teams": [_section(t, TEAM) for t in spec.teams],
+        "entities": [_section(e, ENTITY) for e in spec.entities],
         "interactions": [_plugin(i) for i in spec.interactions],
         "score": _plugin(spec.score),
-        "policies": [{"name": p.name, "layers": list(p.layers), "activation": p.activation,
-                      **({} if p.precision == "fp32" else {"precision": p.precision})} for p in spec.policies],
+        "policies": [_section(p, POLICY) for p in spec.policies],
         **({} if spec.optimize is None else {"optimize": _optimize(spec.optimize)}),
     }
 

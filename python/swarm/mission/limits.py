@@ -10,9 +10,10 @@ from __future__ import annotations
 import math
 import os
 
+from swarm import _core
 from swarm.policy import N_OUTPUTS, OBS_SIZE, n_params
 
-MAX_TEAMS = 64            # the engine's fixed-size per-team scratch arrays
+MAX_TEAMS = _core.MAX_TEAMS  # the engine's fixed-size per-team scratch arrays
 MAX_STEPS = 2**31 - 1     # the engine counts steps in an int
 MAX_PARAMS = 2**31 - 1    # and policy parameters too
 POLICY_AUTONOMY = "neural"  # the one autonomy that runs a policy network

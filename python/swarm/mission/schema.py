@@ -1,7 +1,10 @@
 """The mission schema: which keys each section takes, their types, defaults and ranges.
 
-Plugin parameters are not listed here: they come from the engine's registry, so one table drives
-validation, `swarm-run --list-plugins` and the docs.
+The engine declares the fields of the run, team, entity and policy sections, beside the structs that
+hold them (cpp/include/swarm/config.h), and exports them as `_core.MISSION_SCHEMA`; the mission's own
+structure (its sections and lists, the `optimize` section) is written here. Plugin parameters are not
+listed either: they come from the engine's registry, so one table drives validation,
+`swarm-run --list-plugins` and the docs.
 """
 
 from __future__ import annotations
@@ -11,9 +14,7 @@ from dataclasses import dataclass
 from swarm import _core
 
 REQUIRED = object()
-# Every position is within this many metres of the origin: far beyond any mission, and small enough that
-# distances, box widths and grid cell counts computed from positions stay finite and exact enough.
-POSITION_LIMIT = 1e6
+POSITION_LIMIT = _core.POSITION_LIMIT  # m from the origin, for every position (config.h says why)
 
 
 @dataclass(frozen=True)
@@ -27,59 +28,24 @@ class Field:
     sub: tuple["Field", ...] = ()  # fields of a section, or of each list item
     plugin_kind: str = ""          # for plugin fields and plugin lists
     doc: str = ""
+    in_file: bool = True           # False: set by a layout, never written in a mission file
 
 
-RUN = (
-    Field("dt", "float", REQUIRED, lo=1e-6, hi=10.0, doc="step length, s"),
-    Field("duration", "float", REQUIRED, lo=1e-6, hi=1e7, doc="episode length, s (always an end condition)"),
-    Field("seed", "seed", 0, doc="default episode seed"),
-    Field("end_conditions", "names", ("time_limit", "team_eliminated"), plugin_kind="end_condition"),
-)
+def _field(row: dict) -> Field:
+    return Field(row["name"], row["kind"], REQUIRED if row["required"] else row["default"], row["min"], row["max"],
+                 row["choices"], tuple(_field(r) for r in row["sub"]), row["plugin_kind"], row["doc"], row["in_file"])
 
-TEAM = (
-    Field("name", "str"),
-    Field("colour", "colour", (128, 128, 128), doc="r g b, 0-255"),
-    Field("base", "vec3", lo=-POSITION_LIMIT, hi=POSITION_LIMIT, doc="base centre x y z, m"),
-    Field("base_radius", "float", 25.0, lo=0.0, hi=1e6, doc="m"),
-    Field("allies", "strs", (), doc="teams this one does not fight; mutual: naming it on one side is enough"),
-)
 
-SPAWN = (
-    Field("x", "interval", lo=-POSITION_LIMIT, hi=POSITION_LIMIT, doc="spawn box x range, m"),
-    Field("y", "interval", lo=-POSITION_LIMIT, hi=POSITION_LIMIT, doc="spawn box y range, m"),
-    Field("z", "interval", lo=-POSITION_LIMIT, hi=POSITION_LIMIT, doc="spawn box z range, m"),
-)
-
-ENTITY = (
-    Field("name", "str", "", doc="label of the group's statistics; default: <team>.<k>, the team's k-th group"),
-    Field("team", "str"),
-    Field("count", "int", lo=0, hi=1_000_000),
-    Field("spawn", "section", sub=SPAWN),
-    Field("heading_deg", "float", 0.0, lo=-360.0, hi=360.0, doc="initial heading, deg, 0 = +x (east)"),
-    Field("speed", "float", 0.0, lo=0.0, hi=1e3, doc="initial speed, m/s"),
-    Field("min_spacing", "float", 5.0, lo=0.0, hi=1e6, doc="spawns closer than this are re-drawn, m"),
-    Field("enter_time", "float", 0.0, lo=0.0, hi=1e7, doc="spawn wave: when the group's first agent enters, s"),
-    Field("enter_rate", "float", 0.0, lo=0.0, hi=1e6,
-          doc="spawn wave: agents entering per second after the first; 0: all at enter_time"),
-    Field("motion", "plugin", plugin_kind="motion"),
-    Field("controller", "plugin", None, plugin_kind="controller", doc="default: the motion model's own"),
-    Field("autonomy", "plugin", plugin_kind="autonomy"),
-    Field("safety", "plugin", None, plugin_kind="safety", doc="default: none"),
-    Field("weapon", "plugin", None, plugin_kind="weapon", doc="default: unarmed"),
-    Field("policy", "str", "", doc="name of a policy block"),
-)
-
-POLICY = (
-    Field("name", "str"),
-    Field("layers", "layers", doc="layer sizes, input first"),
-    Field("activation", "str", "tanh", choices=_core.ACTIVATIONS),
-    Field("precision", "str", "fp32", choices=_core.PRECISIONS,
-          doc="bf16: weights and activations in bf16, fp32 sums, on AMX or AVX-512 BF16 (docs/performance.md)"),
-)
+# Every field of the engine's sections, as its spec carries it (swarm.mission.spec), and the keys a
+# mission file may write in each.
+TABLES = {section: tuple(_field(row) for row in rows) for section, rows in _core.MISSION_SCHEMA.items()}
+TABLES["spawn"] = next(f.sub for f in TABLES["entity"] if f.name == "spawn")  # the one nested section
+RUN, TEAM, SPAWN, ENTITY, POLICY = (tuple(f for f in TABLES[s] if f.in_file)
+                                    for s in ("run", "team", "spawn", "entity", "policy"))
 
 # The `optimize` section: what a member vector holds (docs/training.md).
 COPIES = ("shared", "per_team", "per_group", "per_agent")
-SLOTS = ("motion", "controller", "autonomy", "safety", "weapon")
+SLOTS = tuple(f.name for f in ENTITY if f.kind == "plugin")
 
 WEIGHTS = (
     Field("policy", "str", doc="the policy network whose weights are trained"),

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
-import math
+import dataclasses
 from dataclasses import dataclass, field
+
+from swarm.mission.schema import REQUIRED, TABLES, Field
 
 
 @dataclass(frozen=True)
@@ -25,56 +27,28 @@ class PluginSpec:
         return out
 
 
-@dataclass(frozen=True)
-class RunSpec:
-    dt: float
-    duration: float
-    seed: int
-    end_conditions: tuple[str, ...]
+_TYPES = {"float": float, "int": int, "seed": int, "str": str, "strs": tuple[str, ...],
+          "vec3": tuple[float, float, float], "colour": tuple[int, int, int], "interval": tuple[float, float],
+          "layers": tuple[int, ...], "names": tuple[str, ...], "plugin": PluginSpec | None}
 
 
-@dataclass(frozen=True)
-class TeamSpec:
-    name: str
-    colour: tuple[int, int, int]
-    base: tuple[float, float, float]
-    base_radius: float
-    allies: tuple[str, ...] = ()
+def _spec_class(name: str, table: tuple[Field, ...], doc: str, **sections: type) -> type:
+    """A frozen dataclass with an attribute per field of one of the engine's tables, defaulting as it does,
+    so a field added to the table is carried from the file to the engine with no edit here. Keyword-only:
+    the table's order, not the constructor's, is the mission's."""
+    attributes = [(f.name, sections.get(f.name) or _TYPES[f.kind])
+                  + (() if f.default is REQUIRED else (dataclasses.field(default=f.default),)) for f in table]
+    return dataclasses.make_dataclass(name, attributes, frozen=True, kw_only=True,
+                                      namespace={"__module__": __name__, "__doc__": doc})
 
 
-@dataclass(frozen=True)
-class SpawnSpec:
-    x: tuple[float, float]
-    y: tuple[float, float]
-    z: tuple[float, float]
-
-
-@dataclass(frozen=True)
-class EntitySpec:
-    team: str
-    count: int
-    spawn: SpawnSpec
-    heading_deg: float
-    speed: float
-    min_spacing: float
-    motion: PluginSpec
-    controller: PluginSpec
-    autonomy: PluginSpec
-    safety: PluginSpec | None
-    weapon: PluginSpec | None
-    policy: str
-    name: str = ""           # statistics label; "" until build_spec gives the default <team>.<k>
-    enter_time: float = 0.0  # spawn wave: s
-    enter_rate: float = 0.0  # spawn wave: agents/s; 0: all at enter_time
-
-
-@dataclass(frozen=True)
-class PolicySpec:
-    name: str
-    layers: tuple[int, ...]
-    activation: str
-    precision: str = "fp32"  # fp32 | bf16 (docs/performance.md)
-    copies: int = 1          # per-agent copies (issue #15), set by a layout, never written in a mission
+RunSpec = _spec_class("RunSpec", TABLES["run"], "The run section: step, length, seed and end conditions.")
+TeamSpec = _spec_class("TeamSpec", TABLES["team"], "One team: its name, colour, base and allies.")
+SpawnSpec = _spec_class("SpawnSpec", TABLES["spawn"], "An entity group's spawn box: an interval per axis.")
+EntitySpec = _spec_class("EntitySpec", TABLES["entity"], "One entity group; `name` is \"\" until build_spec gives "
+                         "the default <team>.<k>.", spawn=SpawnSpec)
+PolicySpec = _spec_class("PolicySpec", TABLES["policy"], "One policy network; `copies` is set by a layout "
+                         "(per-agent copies, issue #15), never written in a mission.")
 
 
 @dataclass(frozen=True)
@@ -134,7 +108,9 @@ class MissionSpec:
         return sum(e.count for e in self.entities)
 
     def engine_config(self) -> dict:
-        """The plain dict `swarm._core.Engine` compiles."""
+        """The plain dict `swarm._core.Model` compiles: each tabled section field by field, as the mission
+        writes it (the engine's tables read it back, cpp/bindings/mission.cc), plugins with their engine
+        parameters."""
         from swarm import registry
 
         def plugin(kind: str, spec: PluginSpec | None) -> dict:
@@ -142,41 +118,20 @@ class MissionSpec:
                 return {"name": "", "params": {}}
             return {"name": spec.name, "params": spec.engine_params(registry.find(kind, spec.name))}
 
+        def fields(spec, table: tuple[Field, ...]) -> dict:
+            out = {}
+            for f in table:
+                value = getattr(spec, f.name)
+                out[f.name] = (plugin(f.plugin_kind, value) if f.kind == "plugin"
+                               else fields(value, f.sub) if f.kind == "section" else value)
+            return out
+
         return {
             "name": self.name,
-            "dt": self.run.dt,
-            "duration": self.run.duration,
-            "seed": self.run.seed,
-            "end_conditions": [plugin("end_condition", PluginSpec(n)) for n in self.run.end_conditions],
-            "teams": [
-                {"name": t.name, "colour": list(t.colour), "base": list(t.base), "base_radius": t.base_radius,
-                 "allies": list(t.allies)}
-                for t in self.teams
-            ],
-            "groups": [
-                {
-                    "name": e.name,
-                    "team": e.team,
-                    "count": e.count,
-                    "spawn_lo": [e.spawn.x[0], e.spawn.y[0], e.spawn.z[0]],
-                    "spawn_hi": [e.spawn.x[1], e.spawn.y[1], e.spawn.z[1]],
-                    "heading": math.radians(e.heading_deg),
-                    "speed": e.speed,
-                    "min_spacing": e.min_spacing,
-                    "enter_time": e.enter_time,
-                    "enter_rate": e.enter_rate,
-                    "motion": plugin("motion", e.motion),
-                    "controller": plugin("controller", e.controller),
-                    "autonomy": plugin("autonomy", e.autonomy),
-                    "safety": plugin("safety", e.safety),
-                    "weapon": plugin("weapon", e.weapon),
-                    "policy": e.policy,
-                }
-                for e in self.entities
-            ],
+            "run": fields(self.run, TABLES["run"]),
+            "teams": [fields(t, TABLES["team"]) for t in self.teams],
+            "groups": [fields(e, TABLES["entity"]) for e in self.entities],
             "interactions": [plugin("interaction", i) for i in self.interactions],
             "metric": plugin("metric", self.score),
-            "policies": [{"name": p.name, "layers": list(p.layers), "activation": p.activation,
-                          "precision": p.precision, **({"copies": p.copies} if p.copies != 1 else {})}
-                         for p in self.policies],
+            "policies": [fields(p, TABLES["policy"]) for p in self.policies],
         }

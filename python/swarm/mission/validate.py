@@ -116,10 +116,7 @@ def _scalar(ctx: Context, field: Field, raw, path: tuple):
             raise ctx.fail(path, f"lower bound {lo:g} is above upper bound {hi:g}", "lo <= hi")
         return (lo, hi)
     if kind == "colour":
-        rgb = values.to_ints(raw, 3, "three integers r g b")
-        for v in rgb:
-            _range(ctx, path, v, 0, 255)
-        return tuple(rgb)
+        return tuple(_range(ctx, path, v, field.lo, field.hi) for v in values.to_ints(raw, 3, "three integers r g b"))
     if kind == "layers":
         layers = values.to_ints(raw, None, "a list of layer sizes")
         if len(layers) < 2 or min(layers) < 1:
@@ -294,6 +291,5 @@ def _entity(ctx: Context, node, path: tuple, team_names: list[str], policy_names
     autonomy = plugin(ctx, raw["autonomy"], path + ("autonomy",), "autonomy")
     safety = None if raw["safety"] is None else plugin(ctx, raw["safety"], path + ("safety",), "safety")
     weapon = None if raw["weapon"] is None else plugin(ctx, raw["weapon"], path + ("weapon",), "weapon")
-    return EntitySpec(raw["team"], raw["count"], spawn, raw["heading_deg"], raw["speed"], raw["min_spacing"],
-                      motion, controller, autonomy, safety, weapon, raw["policy"], raw["name"], raw["enter_time"],
-                      raw["enter_rate"])
+    return EntitySpec(**{**raw, "spawn": spawn, "motion": motion, "controller": controller, "autonomy": autonomy,
+                         "safety": safety, "weapon": weapon})

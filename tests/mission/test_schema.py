@@ -1,0 +1,77 @@
+"""The mission schema has one source, the engine's field tables beside its config structs
+(cpp/include/swarm/config.h): a field declared there is validated, carried by the spec, dumped and
+compiled with no edit elsewhere. These tests walk the tables, so they hold for a field added later too."""
+
+import dataclasses
+
+import pytest
+
+import swarm
+from swarm import _core
+from swarm.mission import schema
+from swarm.mission.dump import dump_yaml
+from tests.conftest import MISSIONS
+
+SMALL = MISSIONS / "base_attack_small.xml"
+# Where each tabled section sits in a mission, for an override and in the spec.
+PLACES = {"run": ("run", lambda s: s.run), "team": ("teams.0", lambda s: s.teams[0]),
+          "entity": ("entities.0", lambda s: s.entities[0]), "policy": ("policies.0", lambda s: s.policies[0])}
+
+
+def engine_view(spec) -> dict:
+    """The tabled values the engine filled from spec.engine_config(), read back through the same tables."""
+    return _core._testing.mission_config(spec.engine_config())
+
+
+def as_read_back(value):
+    """An engine_config value as the tables read it back: an empty plugin slot is None, lists and sections
+    item by item."""
+    if isinstance(value, dict) and "name" in value and "params" in value:
+        return value if value["name"] else None
+    if isinstance(value, dict):
+        return {k: as_read_back(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [as_read_back(v) for v in value]
+    return value
+
+
+def test_the_sections_are_the_engines_tables():
+    for section, fields in (("run", schema.RUN), ("team", schema.TEAM), ("entity", schema.ENTITY),
+                            ("policy", schema.POLICY)):
+        rows = _core.MISSION_SCHEMA[section]
+        assert [f.name for f in fields] == [r["name"] for r in rows if r["in_file"]]
+    assert [f.name for f in schema.TABLES["policy"] if not f.in_file] == ["copies"]  # set by layouts only
+    choices = {f.name: f.choices for f in schema.POLICY}
+    assert choices["activation"] == _core.ACTIVATIONS and choices["precision"] == _core.PRECISIONS
+
+
+@pytest.mark.parametrize("mission", sorted(MISSIONS.glob("*.yaml")), ids=lambda p: p.stem)
+def test_the_engine_receives_every_field(mission):
+    spec = swarm.load_mission(mission)
+    sent = spec.engine_config()
+    back = engine_view(spec)
+    for key in ("run", "teams", "groups", "policies"):
+        assert back[key] == as_read_back(sent[key])
+
+
+def numeric_fields() -> list:
+    """Every number with a default a mission may write, in every tabled section."""
+    return [pytest.param(section, f, id=f"{section}.{f.name}") for section in PLACES for f in schema.TABLES[section]
+            if f.in_file and f.kind in ("float", "int", "seed") and f.default is not schema.REQUIRED]
+
+
+@pytest.mark.parametrize("section, field", numeric_fields())
+def test_a_field_with_a_default_is_carried_from_file_to_engine(tmp_path, section, field):
+    place, of = PLACES[section]
+    value = field.default + 1  # in range for every such field today; the assertion below says if not
+    assert field.hi is None or value <= field.hi
+    spec = swarm.load_mission(SMALL, [f"{place}.{field.name}={value}"])
+    assert getattr(of(spec), field.name) == value
+    dumped = tmp_path / "dumped.yaml"
+    dumped.write_text(dump_yaml(spec))
+    reread = swarm.load_mission(dumped)  # written, since it differs from the default, and read back
+    assert dataclasses.replace(reread, source=spec.source) == spec
+    engine = {"run": lambda v: v["run"], "team": lambda v: v["teams"][0], "entity": lambda v: v["groups"][0],
+              "policy": lambda v: v["policies"][0]}[section](engine_view(spec))
+    assert engine[field.name] == value
+
