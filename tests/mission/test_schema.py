@@ -3,6 +3,7 @@
 compiled with no edit elsewhere. These tests walk the tables, so they hold for a field added later too."""
 
 import dataclasses
+import math
 
 import pytest
 
@@ -10,12 +11,15 @@ import swarm
 from swarm import _core
 from swarm.mission import schema
 from swarm.mission.dump import dump_yaml
-from tests.conftest import MISSIONS
+from tests.conftest import MISSIONS, one_agent_mission
 
 SMALL = MISSIONS / "base_attack_small.xml"
-# Where each tabled section sits in a mission, for an override and in the spec.
-PLACES = {"run": ("run", lambda s: s.run), "team": ("teams.0", lambda s: s.teams[0]),
-          "entity": ("entities.0", lambda s: s.entities[0]), "policy": ("policies.0", lambda s: s.policies[0])}
+# Where the first of each tabled section sits: the override's key path, and its place in the spec and in the
+# engine's read-back.
+PLACES = {"run": ("run", lambda s: s.run, lambda e: e["run"]),
+          "team": ("teams.0", lambda s: s.teams[0], lambda e: e["teams"][0]),
+          "entity": ("entities.0", lambda s: s.entities[0], lambda e: e["groups"][0]),
+          "policy": ("policies.0", lambda s: s.policies[0], lambda e: e["policies"][0])}
 
 
 def engine_view(spec) -> dict:
@@ -62,16 +66,26 @@ def numeric_fields() -> list:
 
 @pytest.mark.parametrize("section, field", numeric_fields())
 def test_a_field_with_a_default_is_carried_from_file_to_engine(tmp_path, section, field):
-    place, of = PLACES[section]
+    place, in_spec, in_engine = PLACES[section]
     value = field.default + 1  # in range for every such field today; the assertion below says if not
     assert field.hi is None or value <= field.hi
     spec = swarm.load_mission(SMALL, [f"{place}.{field.name}={value}"])
-    assert getattr(of(spec), field.name) == value
+    assert getattr(in_spec(spec), field.name) == value
     dumped = tmp_path / "dumped.yaml"
     dumped.write_text(dump_yaml(spec))
     reread = swarm.load_mission(dumped)  # written, since it differs from the default, and read back
     assert dataclasses.replace(reread, source=spec.source) == spec
-    engine = {"run": lambda v: v["run"], "team": lambda v: v["teams"][0], "entity": lambda v: v["groups"][0],
-              "policy": lambda v: v["policies"][0]}[section](engine_view(spec))
-    assert engine[field.name] == value
+    assert in_engine(engine_view(spec))[field.name] == value
 
+
+def test_compile_converts_the_missions_form_as_python_did(write_mission):
+    """heading_deg and the spawn intervals reach the engine as the mission writes them; compile converts, the
+    heading as math.radians rounds it, so every initial state is the one it was when Python converted."""
+    assert math.radians(2.3) != 2.3 * math.pi / 180  # a heading the two roundings tell apart
+    tree = one_agent_mission(count=3, heading_deg=2.3, min_spacing=0,
+                             spawn={"x": [-300, -290], "y": [5, 5], "z": [100, 120]})
+    spec = swarm.load_mission(write_mission(tree))
+    data = _core.Data(_core.Model(spec.engine_config()))
+    data.reset(7)
+    assert (data.att[:, 2] == math.radians(2.3)).all()  # a point-mass aircraft keeps the heading it is given
+    assert ((data.pos >= [-300, 5, 100]) & (data.pos <= [-290, 5, 120])).all()
