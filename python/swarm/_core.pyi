@@ -10,12 +10,16 @@ OBS_VERSION: int
 EVENT_TYPES: tuple[str, ...]   # Event::type codes, in order
 STAGE_NAMES: tuple[str, ...]   # the step's timed stages, in order
 ACTIVATIONS: tuple[str, ...]   # Activation codes, in order
-STAT_NAMES: tuple[str, ...]    # a team's statistics, in the metric's order
+STAT_NAMES: tuple[str, ...]    # score, then TeamStats' counts
 MAX_TEAMS: int                 # teams a mission may have (a bit each in the alliance masks)
 POLICY_OUTPUTS: int            # outputs of every policy network (speed, heading, altitude commands)
-PRECISIONS: tuple[str, ...]    # a policy's `precision` values: fp32, bf16
+PRECISIONS: tuple[str, ...]    # the policy precisions, fp32 first
+POSITION_LIMIT: float          # m from the origin, for every position
 BUILD_ISA: str                 # the instruction set the engine was compiled for, e.g. avx512f+fma
 BUILD_SANITIZED: bool          # built with the sanitizers (make sanitize)
+# The run, team, entity and policy sections' fields (cpp/include/swarm/config.h): {section: [{name, kind,
+# default, required, min, max, doc, choices, plugin_kind, in_file, sub}]}.
+MISSION_SCHEMA: dict[str, list[dict[str, Any]]]
 
 def plugin_registry() -> list[dict[str, Any]]:
     """Every plugin: {kind, name, doc, params: [{name, type, default, unit, min, max, doc, choices, required,
@@ -95,5 +99,8 @@ class _testing:
                   packed: bool = ...) -> tuple[npt.NDArray[np.int32], npt.NDArray[np.int32]]: ...
     @staticmethod
     def time_policy_forward(model: Model, name: str, params: npt.NDArray[np.float32], n: int, repeats: int) -> float: ...
+    @staticmethod
+    def mission_config(config: dict[str, Any]) -> dict[str, Any]:
+        """{run, teams, groups, policies}: the tabled values the engine fills from an engine_config() dict."""
     @staticmethod
     def dense_tanh(x: npt.NDArray[np.float32]) -> npt.NDArray[np.float32]: ...

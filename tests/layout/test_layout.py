@@ -1,6 +1,7 @@
 """Parameter layouts: today's single policy block bit for bit, the optimize section's copies and gains, and
 what the engine runs for a member vector."""
 
+from contextlib import nullcontext
 from pathlib import Path
 
 import numpy as np
@@ -31,6 +32,19 @@ def test_without_an_optimize_section_the_member_is_the_policy_vector():
     vector = np.random.default_rng(0).normal(size=layout.size)
     assert np.array_equal(layout.policies(vector)["attack"], vector.astype(np.float32))
     assert layout.gain_values(vector) == {} and layout.mission is sim.mission
+
+
+@pytest.mark.parametrize("copies", ["per_group", "per_team", "per_agent"])
+def test_copies_keep_the_networks_precision(copies):
+    with pytest.warns(RuntimeWarning) if not _bf16_units() else nullcontext():  # fp32 where no bf16 unit
+        sim = Simulator(TUNED, ["policies.0.precision=bf16", f"optimize.weights.0.copies={copies}"])
+    copied = [p for p in mission_layout(sim).mission.policies if p.name.startswith("attack")]
+    assert copied and {p.precision for p in copied} == {"bf16"}
+
+
+def _bf16_units() -> bool:
+    from swarm import _core
+    return _core._testing.bf16_kernel() != "fp32"
 
 
 def test_flatten_inverts_unflatten(tuned):
