@@ -67,7 +67,6 @@ class PolicyInfo:
     teams: tuple[str, ...]  # teams with agents that run it
     n_agents: int
     copies: int = 1  # per-agent copies: n_params holds every copy's parameters, end to end
-    precision: str = "fp32"  # as the mission asks; copies made by a layout keep it
 
     @property
     def shape(self) -> str:
@@ -90,7 +89,7 @@ class Simulator:
             # mission errors too: one line at the CLI, not a traceback.
             raise MissionError(f"{mission.source}: {error}", file=mission.source) from None
         self._policies = {p["name"]: PolicyInfo(p["name"], tuple(p["layers"]), p["activation"], p["n_params"],
-                                                tuple(p["teams"]), p["n_agents"], p["copies"], p["precision"])
+                                                tuple(p["teams"]), p["n_agents"], p["copies"])
                           for p in self._model.policies}
         self._data = _core.Data(self._model)  # reused by run(): reset per seed
         self._batch = None                    # a _core.Rollout, made on the first rollout()

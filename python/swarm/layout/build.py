@@ -66,10 +66,15 @@ def _gain(mission: MissionSpec, spec) -> Gain:
 def _split_copies(mission: MissionSpec, policies: dict, copies: dict[int, str]) -> MissionSpec:
     if not copies:
         return mission
+    declared = {p.name: p for p in mission.policies}  # the implicit default network is declared nowhere
     added = []
     for name in dict.fromkeys(copies.values()):
-        info = policies[name.rpartition("@")[0]]
-        added.append(PolicySpec(name=name, layers=info.layers, activation=info.activation, precision=info.precision))
+        source = name.rpartition("@")[0]
+        if source in declared:  # a copy is its network renamed: same shape, activation and precision
+            added.append(dataclasses.replace(declared[source], name=name))
+        else:
+            info = policies[source]
+            added.append(PolicySpec(name=name, layers=info.layers, activation=info.activation))
     entities = tuple(dataclasses.replace(e, policy=copies[i]) if i in copies else e
                      for i, e in enumerate(mission.entities))
     return dataclasses.replace(mission, entities=entities, policies=mission.policies + tuple(added))
@@ -83,6 +88,5 @@ def _per_agent(mission: MissionSpec, policies: dict, counts: dict[str, int]) -> 
     specs = [dataclasses.replace(p, copies=counts[p.name]) if p.name in counts else p for p in mission.policies]
     for name in sorted(counts.keys() - declared):  # IMPLICIT_POLICY: the engine adds it, so give its shape here
         info = policies[name]
-        specs.append(PolicySpec(name=name, layers=info.layers, activation=info.activation, precision=info.precision,
-                                copies=counts[name]))
+        specs.append(PolicySpec(name=name, layers=info.layers, activation=info.activation, copies=counts[name]))
     return dataclasses.replace(mission, policies=tuple(specs))
