@@ -193,29 +193,39 @@ void query_grid(const TeamGrid& g, const Eigen::Vector3d& q, int exclude, double
   }
 }
 
-// Eight doubles as one value of the compiler's vector extension (GCC): arithmetic, comparisons and
-// `mask ? a : b` on it are vector instructions (AVX-512, or AVX2/SSE2 halves). Eigen 3.4 has no
-// vectorized select.
-typedef double Doubles8 __attribute__((vector_size(64)));
+namespace {
 
-// nearest_in_pack: the observers are the lanes of one vector. Each member's distance to all eight is
-// computed together and inserted into each lane's sorted list by selects, so no branch depends on the
-// data. query_grid's cell walk mispredicts whenever positions change, which in an episode is every step;
-// for a small grid this branch-free linear pass is faster (base_attack's sense stage: 0.035 -> 0.027 s).
-// The answer is the same: the same distances to the bit (distance2's formula; this file is compiled
-// without contraction into FMAs, see CMakeLists.txt) and the same order (distance, then row). The
-// members are scanned in ascending row order, so a later one goes before an entry only when strictly
-// nearer: one comparison per slot instead of the (distance, row) pair.
+// The widest vector of doubles the target holds in one register, as the compiler's vector extension
+// (GCC): arithmetic, comparisons and `mask ? a : b` on it are single vector instructions. A wider vector
+// would not be: GCC keeps it in memory and lowers its selects to scalar code through the stack, which on
+// AVX2 made this scan (eight doubles) a fifth of the whole episode. Eigen 3.4 has no vectorized select.
+#if defined(__AVX512F__)
+constexpr int kScanLanes = 8;
+#elif defined(__AVX__)
+constexpr int kScanLanes = 4;
+#else
+constexpr int kScanLanes = 2;
+#endif
+typedef double Doubles __attribute__((vector_size(kScanLanes * sizeof(double))));
+
+// scan_lanes: up to kScanLanes observers (rows[0, n)) as the lanes of one vector. Each member's distance
+// to all of them is computed together and inserted into each lane's sorted list by selects, so no branch
+// depends on the data. query_grid's cell walk mispredicts whenever positions change, which in an episode
+// is every step; for a small grid this branch-free linear pass is faster (base_attack's sense stage:
+// 0.035 -> 0.027 s on AVX-512). The answer is the same: the same distances to the bit (distance2's
+// formula; this file is compiled without contraction into FMAs, see CMakeLists.txt) and the same order
+// (distance, then row). The members are scanned in ascending row order, so a later one goes before an
+// entry only when strictly nearer: one comparison per slot instead of the (distance, row) pair. Every
+// lane is computed alone, so a list does not depend on the vector width or on the other observers.
 template <int K>
-void nearest_in_pack(const TeamGrid& g, const Eigen::Matrix3Xd& pos, const int* rows, int n, double range2,
-                     Neighbours* best) {
-  static_assert(K >= 1 && K <= kMaxNeighbours, "K nearest");
+void scan_lanes(const TeamGrid& g, const Eigen::Matrix3Xd& pos, const int* rows, int n, double range2,
+                Neighbours* best) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  const Doubles8 inf = Doubles8{} + kInf, limit = Doubles8{} + range2;
+  const Doubles inf = Doubles{} + kInf, limit = Doubles{} + range2;
   // Per lane: the observer, and its list of this grid's nearest (distance, row as a double), nearest
-  // first, inf when empty.
-  Doubles8 qx, qy, qz, self, dist[K], row[K];
-  for (int l = 0; l < 8; ++l) {
+  // first, inf when empty. Spare lanes repeat the last observer and are not read back.
+  Doubles qx, qy, qz, self, dist[K], row[K];
+  for (int l = 0; l < kScanLanes; ++l) {
     const int i = rows[l < n ? l : n - 1];
     qx[l] = pos(0, i), qy[l] = pos(1, i), qz[l] = pos(2, i), self[l] = i;
   }
@@ -223,10 +233,10 @@ void nearest_in_pack(const TeamGrid& g, const Eigen::Matrix3Xd& pos, const int* 
   const double *mx = g.by_row.col(0).data(), *my = g.by_row.col(1).data(), *mz = g.by_row.col(2).data(),
                *mr = g.by_row.col(3).data();
   for (int s = 0; s < g.n_items; ++s) {
-    const Doubles8 r = Doubles8{} + mr[s];
-    const Doubles8 dx = mx[s] - qx, dy = my[s] - qy, dz = mz[s] - qz;
-    const Doubles8 d = dx * dx + dy * dy + dz * dz;  // distance2's formula
-    const Doubles8 cand = (r == self) | (d > limit) ? inf : d;
+    const Doubles r = Doubles{} + mr[s];
+    const Doubles dx = mx[s] - qx, dy = my[s] - qy, dz = mz[s] - qz;
+    const Doubles d = dx * dx + dy * dy + dz * dz;  // distance2's formula
+    const Doubles cand = (r == self) | (d > limit) ? inf : d;
     // Slot k takes slot k-1's entry if the candidate goes before that, else the candidate if it goes
     // before slot k's, else keeps its own. Updating from the last slot up reads only old entries.
     for (int k = K - 1; k > 0; --k) {
@@ -252,6 +262,15 @@ void nearest_in_pack(const TeamGrid& g, const Eigen::Matrix3Xd& pos, const int* 
       }
     }
   }
+}
+
+}  // namespace
+
+template <int K>
+void nearest_in_pack(const TeamGrid& g, const Eigen::Matrix3Xd& pos, const int* rows, int n, double range2,
+                     Neighbours* best) {
+  static_assert(K >= 1 && K <= kMaxNeighbours, "K nearest");
+  for (int l = 0; l < n; l += kScanLanes) scan_lanes<K>(g, pos, rows + l, std::min(kScanLanes, n - l), range2, best + l);
 }
 
 template void nearest_in_pack<5>(const TeamGrid&, const Eigen::Matrix3Xd&, const int*, int, double, Neighbours*);

@@ -59,9 +59,10 @@ void query_grid(const TeamGrid& grid, const Eigen::Vector3d& q, int exclude, dou
 // Up to this many agents a grid answers the sense stage's queries with nearest_in_pack.
 constexpr int kPackedMax = 64;
 
-// For up to 8 observers at once (rows[0, n), agent rows, all querying grid g with the same range), merges
-// the K nearest of g's agents other than the observer itself into best[0, n), as query_grid would, with
-// no branch on the data (sensing.cc says how). Instantiated for K = 5, the observation's count.
+// For observers rows[0, n) (agent rows, all querying grid g with the same range; the sense stage passes
+// eight), merges the K nearest of g's agents other than the observer itself into best[0, n), as
+// query_grid would, with no branch on the data, as many observers at a time as one of the target's
+// vector registers holds doubles (sensing.cc says how). Instantiated for K = 5, the observation's count.
 template <int K>
 void nearest_in_pack(const TeamGrid& g, const Eigen::Matrix3Xd& pos, const int* rows, int n, double range2,
                      Neighbours* best);
