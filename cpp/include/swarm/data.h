@@ -76,7 +76,7 @@ struct SweepOrder {
 // outputs and the kernel's column pointers (a layer's inputs, its outputs, the network's results).
 struct PolicyScratch {
   int columns = 0;
-  std::vector<Eigen::MatrixXf> hidden;  // per hidden layer (panels * kPanel x columns)
+  std::vector<Eigen::MatrixXf> hidden;  // per hidden layer (panels * kPanel x a block of columns, mlp.cc)
   std::vector<const float*> in;         // (columns)
   std::vector<float*> out;              // (columns)
   std::vector<float*> result;           // (columns) where each column's network outputs go

@@ -106,13 +106,18 @@ void pack_layer(PackedLayer& layer, const float* params) {
 void dense_forward(const PackedLayer& layer, Activation activation, const float* const* x, float* const* y, int n) {
   const int panels = panels_for(layer.out);
   // Columns outside, panels inside: a tile's columns stay in L1 while the weights (at most a few hundred
-  // KiB for policy-sized networks) stream from L2.
-  for (int j0 = 0; j0 < n; j0 += kTileColumns) {
-    const int columns = std::min(kTileColumns, n - j0);
+  // KiB for policy-sized networks) stream from L2. The columns are shared out evenly among the fewest
+  // tiles that hold them (25 columns on AVX2: five tiles of 5, not four of 6 and one of 1): a narrow tile
+  // has too few independent accumulators to cover the FMA latency, so it runs at a fraction of the
+  // peak for the same weight traffic.
+  const int tiles = (n + kTileColumns - 1) / kTileColumns;
+  for (int t = 0, j0 = 0; t < tiles; ++t) {
+    const int columns = (n - j0) / (tiles - t);  // at most ceil(n / tiles) <= kTileColumns
     for (int p0 = 0; p0 < panels; p0 += kTilePanels) {
       const int tile_panels = std::min(kTilePanels, panels - p0);
       kTiles[tile_panels - 1][columns - 1](layer, activation, p0, x + j0, y + j0);
     }
+    j0 += columns;
   }
 }
 

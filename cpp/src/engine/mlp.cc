@@ -135,10 +135,17 @@ void link_policies(Model& m) {
   }
 }
 
+// The fp32 layers take the columns in blocks of at most this many, each through the whole network before
+// the next: a block's hidden activations (2 x 208 floats a column for SPEC §5's network, 80 KiB for 48)
+// then stay in L2 beside the weights (305 KiB), which every column tile streams. Layer by layer, the
+// 400 columns of a 16-episode rollout had 0.7 MB of them, which pushed the weights out to L3.
+constexpr int kBlockColumns = 48;
+
 void size_policy_scratch(const PolicyNet& net, int columns, PolicyScratch& s) {
   s.columns = columns;
   s.hidden.resize(net.layers.size() - 2);
-  for (size_t l = 0; l + 2 < net.layers.size(); ++l) s.hidden[l].setZero(panels_for(net.layers[l + 1]) * kPanel, columns);
+  const int block = std::min(columns, kBlockColumns);
+  for (size_t l = 0; l + 2 < net.layers.size(); ++l) s.hidden[l].setZero(panels_for(net.layers[l + 1]) * kPanel, block);
   // bf16 kernels: each layer's input rows in bf16 (row 0: the observations, converted), one row per
   // column, whole 16-row AMX tiles; zeroed here, so the padding past each layer's inputs stays zero.
   s.bf16.clear();
@@ -201,20 +208,28 @@ void mlp_forward(const PolicyNet& net, const PackedLayer* layers, const float* c
     }
     return;
   }
-  for (size_t l = 0; l <= last; ++l) {
-    const float* const* in = x;  // may be s.in itself: it is read by layer 0 before being reused
-    if (l > 0) {
-      const Eigen::MatrixXf& h = s.hidden[l - 1];
-      for (int j = 0; j < n; ++j) s.in[j] = h.col(j).data();
-      in = s.in.data();
+  // Blocks of as equal sizes as kBlockColumns allows, each in the hidden matrices' first columns.
+  const int blocks = (n + kBlockColumns - 1) / kBlockColumns;
+  for (int b = 0, j0 = 0; b < blocks; ++b) {
+    const int nb = (n - j0) / (blocks - b);
+    for (size_t l = 0; l <= last; ++l) {
+      // x may be s.in itself: a block's entries are read by its layer 0 before being reused, and later
+      // blocks' entries are not touched.
+      const float* const* in = x + j0;
+      if (l > 0) {
+        const Eigen::MatrixXf& h = s.hidden[l - 1];
+        for (int j = 0; j < nb; ++j) s.in[j0 + j] = h.col(j).data();
+        in = s.in.data() + j0;
+      }
+      float* const* out = y + j0;
+      if (l < last) {
+        Eigen::MatrixXf& h = s.hidden[l];
+        for (int j = 0; j < nb; ++j) s.out[j0 + j] = h.col(j).data();
+        out = s.out.data() + j0;
+      }
+      dense_forward(layers[l], net.activation, in, out, nb);
     }
-    float* const* out = y;
-    if (l < last) {
-      Eigen::MatrixXf& h = s.hidden[l];
-      for (int j = 0; j < n; ++j) s.out[j] = h.col(j).data();
-      out = s.out.data();
-    }
-    dense_forward(layers[l], net.activation, in, out, n);
+    j0 += nb;
   }
 }
 
