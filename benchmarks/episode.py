@@ -60,16 +60,20 @@ def batch_figures(mission: str, overrides: list[str], repeats: int) -> dict:
     seeds = list(range(max(BATCHES)))
     out = {}
     for batch in BATCHES:
-        best = float("inf")
+        best = best_cpu = float("inf")
         for _ in range(repeats):
-            start = time.perf_counter()
+            # The rollout runs on this thread, so its CPU time excludes the time a shared machine gives
+            # to others (wall times there vary by 1.5x).
+            start, start_cpu = time.perf_counter(), time.thread_time()
             for first in range(0, len(seeds), batch):
                 chunk = seeds[first : first + batch]
                 sim.rollout([member] * len(chunk), chunk)
             best = min(best, time.perf_counter() - start)
-        out[batch] = {"episodes_per_s": len(seeds) / best}
+            best_cpu = min(best_cpu, time.thread_time() - start_cpu)
+        out[batch] = {"episodes_per_s": len(seeds) / best, "episodes_per_cpu_s": len(seeds) / best_cpu}
     for batch in BATCHES:
         out[batch]["over_b1"] = out[batch]["episodes_per_s"] / out[1]["episodes_per_s"]
+        out[batch]["cpu_over_b1"] = out[batch]["episodes_per_cpu_s"] / out[1]["episodes_per_cpu_s"]
     return out
 
 
@@ -119,7 +123,8 @@ def main() -> None:
         print(f"    {stage:<13}{seconds:8.3f} s  {seconds / episode['episode_s'] * 100:5.1f} %")
     print("  lockstep rollouts of one member, 16 episodes, one core:")
     for batch, f in batches.items():
-        print(f"    B = {batch:>2}: {f['episodes_per_s']:6.2f} episodes/s  {f['over_b1']:.2f}x B = 1"
+        print(f"    B = {batch:>2}: {f['episodes_per_s']:6.2f} episodes/s  {f['over_b1']:.2f}x B = 1;  "
+              f"{f['episodes_per_cpu_s']:6.2f} per CPU second  {f['cpu_over_b1']:.2f}x"
               + ("  (target >= 1.5x)" if batch == max(BATCHES) else ""))
     print("  cost per agent-step (20 s episodes, paper density):")
     for n, f in scaling.items():
