@@ -84,6 +84,7 @@ def test_golden_score():
 # product, the network's outputs move in their last bits: the events stay, the score's 9th digit moves.
 GOLDEN_TEAM_MATCH_SMALL_SEED_7 = (600, {"blue": (2, 3, 0, 0, 0, 6, 2), "red": (3, 2, 0, 0, 0, 11, 3)})
 # The score per instruction set the engine was built for (_core.BUILD_ISA: FMA contraction and Eigen's
-# packet width change the last bits, so the 9th digit): a -march=native build on AVX-512 with FMA, and a
-# SWARM_PORTABLE (baseline x86-64) build, which `make sanitize` also is.
-GOLDEN_BLUE_SCORE = {"avx512f+fma": 19.931085385, "x86-64": 19.93108539}
+# packet width change the last bits, so the 9th digit): a -march=native build on AVX-512 with FMA, one on
+# AVX2 with FMA (an AMD EPYC, Zen 3: the same value), and a SWARM_PORTABLE (baseline x86-64) build, which
+# `make sanitize` also is.
+GOLDEN_BLUE_SCORE = {"avx512f+fma": 19.931085385, "avx2+fma": 19.931085385, "x86-64": 19.93108539}
