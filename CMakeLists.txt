@@ -52,8 +52,8 @@ if(SKBUILD)
   pybind11_add_module(_core ${SWARM_BINDING_SOURCES})
   target_include_directories(_core PRIVATE cpp/src)
   target_link_libraries(_core PRIVATE swarm_engine)
-  install(TARGETS _core DESTINATION swarm)
-  # The missions ship inside the package (swarm/missions) so `swarm-run base_attack` works from any
+  install(TARGETS _core DESTINATION swarm_evolve)
+  # The missions ship inside the package (swarm_evolve/missions) so `swarm-run base_attack` works from any
   # folder; missions/ at the top level stays their one source, the files users read and edit.
-  install(DIRECTORY missions/ DESTINATION swarm/missions FILES_MATCHING PATTERN "*.xml" PATTERN "*.yaml")
+  install(DIRECTORY missions/ DESTINATION swarm_evolve/missions FILES_MATCHING PATTERN "*.xml" PATTERN "*.yaml")
 endif()

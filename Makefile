@@ -44,7 +44,7 @@ $(BIN)/activate:
 	$(BIN)/pip install -q "scikit-build-core>=0.10" "pybind11>=2.12" ninja cmake
 
 # The test extra: pytest, pycma, Ray, the env extra (pettingzoo, gymnasium) and tensorboardX, so the
-# optional sep-CMA baseline, the Ray backend, swarm.env and --tensorboard are tested too.
+# optional sep-CMA baseline, the Ray backend, swarm_evolve.env and --tensorboard are tested too.
 test-python: $(BIN)/activate
 	$(BIN)/pip install -q "pytest>=7" "cma>=3.3" "ray>=2.9" "pettingzoo>=1.24" "gymnasium>=0.29" "tensorboardX>=2.6"
 
@@ -60,7 +60,7 @@ portable-test: debs test-debs
 	[ -x $(PORT_VENV)/bin/python ] || ($(PYTHON) -m venv $(PORT_VENV) && $(PORT_VENV)/bin/pip install -q \
 	  "scikit-build-core>=0.10" "pybind11>=2.12" ninja cmake "pytest>=7" "cma>=3.3" "pettingzoo>=1.24" "gymnasium>=0.29")
 	SWARM_PORTABLE=ON $(PORT_VENV)/bin/pip install -q --no-build-isolation -Cbuild-dir=build/portable .
-	$(PORT_VENV)/bin/python -c "import swarm._core as c; assert c.BUILD_ISA == 'x86-64', c.BUILD_ISA"
+	$(PORT_VENV)/bin/python -c "import swarm_evolve._core as c; assert c.BUILD_ISA == 'x86-64', c.BUILD_ISA"
 	$(PORT_VENV)/bin/python -m pytest -q
 
 # ASan + UBSan (float-cast-overflow included) build of the extension in its own venv and build folder,
@@ -88,7 +88,7 @@ sanitize: debs
 	SWARM_PORTABLE=ON $(SAN_VENV)/bin/pip install -q --no-build-isolation -Cbuild-dir=build/sanitize \
 	  -Ccmake.build-type=RelWithDebInfo -Ccmake.define.CMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG" \
 	  -Ccmake.define.CMAKE_CXX_FLAGS="$(SAN_FLAGS)" -Ccmake.define.CMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined" .
-	$(SAN_ENV) $(SAN_VENV)/bin/python -c "import swarm._core as c; assert c.BUILD_SANITIZED, 'not a sanitized build'"
+	$(SAN_ENV) $(SAN_VENV)/bin/python -c "import swarm_evolve._core as c; assert c.BUILD_SANITIZED, 'not a sanitized build'"
 	$(SAN_ENV) $(SAN_VENV)/bin/python -m pytest -q --capture=sys $(SAN_TESTS)
 	for m in missions/*.xml missions/*.yaml; do for seed in 1 2; do \
 	  $(SAN_ENV) $(SAN_VENV)/bin/swarm-run $$m --seed $$seed -O run.duration=5 >/dev/null || exit 1; done; done

@@ -16,9 +16,9 @@ import argparse
 
 import numpy as np
 
-from swarm import policy as policy_files
-from swarm.mission import load_mission
-from swarm.sim import Simulator
+from swarm_evolve import policy as policy_files
+from swarm_evolve.mission import load_mission
+from swarm_evolve.sim import Simulator
 
 
 def recorded_observations(sim: Simulator, name: str, params, episodes: int, every: int) -> np.ndarray:

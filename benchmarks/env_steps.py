@@ -1,4 +1,4 @@
-"""Env steps/s and agent steps/s of swarm.env.ParallelEnv with random actions, against the engine's own
+"""Env steps/s and agent steps/s of swarm_evolve.env.ParallelEnv with random actions, against the engine's own
 per-step cost (`swarm-run`: Simulator.run of the mission as written), for the Python overhead.
 
     .venv/bin/python benchmarks/env_steps.py [--missions missions/base_attack_small.yaml ...] [--steps 3000]
@@ -17,8 +17,8 @@ import time
 
 import numpy as np
 
-from swarm.env import ParallelEnv
-from swarm.sim import Simulator
+from swarm_evolve.env import ParallelEnv
+from swarm_evolve.sim import Simulator
 
 MISSIONS = ("missions/base_attack_small.yaml", "missions/base_attack.xml")
 

@@ -21,10 +21,10 @@ import time
 
 import numpy as np
 
-from swarm import _core
-from swarm.errors import MissionError
-from swarm.mission import load_mission
-from swarm.sim import Simulator
+from swarm_evolve import _core
+from swarm_evolve.errors import MissionError
+from swarm_evolve.mission import load_mission
+from swarm_evolve.sim import Simulator
 
 TEAM_SIZES = (100, 500, 2000)
 BATCHES = (1, 4, 16)

@@ -23,11 +23,11 @@ import time
 
 import numpy as np
 
-from swarm.evaluate import LocalPool, episode_seeds, noise_seed_sequence, population_distribution, population_jobs
-from swarm.layout import training_layout
-from swarm.mission import load_mission
-from swarm.optim import make_optimizer
-from swarm.sim import Simulator
+from swarm_evolve.evaluate import LocalPool, episode_seeds, noise_seed_sequence, population_distribution, population_jobs
+from swarm_evolve.layout import training_layout
+from swarm_evolve.mission import load_mission
+from swarm_evolve.optim import make_optimizer
+from swarm_evolve.sim import Simulator
 
 
 def measure(spec, workers: int, population: int, iterations: int, algo: str) -> dict:

@@ -22,13 +22,13 @@ from pathlib import Path
 
 import numpy as np
 
-from swarm.evaluate import EpisodeJob, ExplicitMember, LocalPool, test_seeds
-from swarm.layout import policy_layout
-from swarm.mission import load_mission
-from swarm.optim import OPTIMIZERS
-from swarm.sim import Simulator
-from swarm.train import TrainConfig, Trainer
-from swarm.train.plot import read_run
+from swarm_evolve.evaluate import EpisodeJob, ExplicitMember, LocalPool, test_seeds
+from swarm_evolve.layout import policy_layout
+from swarm_evolve.mission import load_mission
+from swarm_evolve.optim import OPTIMIZERS
+from swarm_evolve.sim import Simulator
+from swarm_evolve.train import TrainConfig, Trainer
+from swarm_evolve.train.plot import read_run
 
 STUDIES = {
     "small": dict(mission="missions/base_attack_small.xml", population=300, iterations=150, seeds=3,

@@ -14,8 +14,8 @@ import argparse
 import json
 from pathlib import Path
 
-from swarm.mission import load_mission
-from swarm.sim import Simulator
+from swarm_evolve.mission import load_mission
+from swarm_evolve.sim import Simulator
 
 MISSIONS = Path(__file__).resolve().parent.parent / "tests" / "physics" / "missions"
 

@@ -18,12 +18,12 @@ import time
 
 import numpy as np
 
-from swarm.evaluate import LocalPool, episode_seeds, noise_seed_sequence, population_distribution, population_jobs
-from swarm.evaluate.ray_pool import RayPool, import_ray
-from swarm.layout import policy_layout
-from swarm.mission import load_mission
-from swarm.optim import make_optimizer
-from swarm.sim import Simulator
+from swarm_evolve.evaluate import LocalPool, episode_seeds, noise_seed_sequence, population_distribution, population_jobs
+from swarm_evolve.evaluate.ray_pool import RayPool, import_ray
+from swarm_evolve.layout import policy_layout
+from swarm_evolve.mission import load_mission
+from swarm_evolve.optim import make_optimizer
+from swarm_evolve.sim import Simulator
 
 
 def iterations(sim, population: int, count: int):

@@ -13,7 +13,7 @@ How it is measured (docs/performance.md):
   - FLOPs are 2 * sum(in * out) per column, the network's multiply-adds without padding, biases or
     activations;
   - peaks are register-only microkernels of each kernel's instructions on one core
-    (swarm._core._testing.peak_gflops): fp32 FMA, AVX-512 BF16 VDPBF16PS, AMX TDPBF16PS;
+    (swarm_evolve._core._testing.peak_gflops): fp32 FMA, AVX-512 BF16 VDPBF16PS, AMX TDPBF16PS;
   - episodes per second: Simulator.rollout of B episodes with distinct seeds, B / wall time (one thread).
 Every figure is the best of --repeats, since the machine is shared.
 """
@@ -26,10 +26,10 @@ import time
 
 import numpy as np
 
-from swarm import _core
-from swarm.errors import MissionError
-from swarm.mission import load_mission
-from swarm.sim import Simulator
+from swarm_evolve import _core
+from swarm_evolve.errors import MissionError
+from swarm_evolve.mission import load_mission
+from swarm_evolve.sim import Simulator
 
 BATCHES = (1, 4, 16)
 

@@ -12,9 +12,9 @@ import json
 
 import numpy as np
 
-from swarm import policy as policy_files
-from swarm.evaluate import test_seeds
-from swarm.sim import Simulator
+from swarm_evolve import policy as policy_files
+from swarm_evolve.evaluate import test_seeds
+from swarm_evolve.sim import Simulator
 
 
 def main() -> None:

@@ -133,7 +133,7 @@ def mission_mutants(seed: int, cases: int):
 
 def warm() -> None:
     """Imports the package and reads the plugin registry once here, so each forked case starts warm."""
-    from swarm import registry, sim  # noqa: F401
+    from swarm_evolve import registry, sim  # noqa: F401
 
     registry.plugins()
 
@@ -167,9 +167,9 @@ def load_and_run(path: Path, steps: int = 10, run_up_to: int = 2000) -> tuple[st
     """A mission case as swarm-run sees it: load, compile and (if small) run a few steps."""
     import dataclasses
 
-    from swarm.errors import MissionError
-    from swarm.mission import limits, load_mission
-    from swarm.sim import Simulator
+    from swarm_evolve.errors import MissionError
+    from swarm_evolve.mission import limits, load_mission
+    from swarm_evolve.sim import Simulator
 
     limits.physical_memory = lambda: MISSION_MEMORY
     try:
@@ -252,7 +252,7 @@ def policy_mutants(seed: int, cases: int):
 
 
 def load_policy(path: Path) -> tuple[str, str]:
-    from swarm.policy import PolicyError, load
+    from swarm_evolve.policy import PolicyError, load
 
     try:
         load(path)
@@ -262,7 +262,7 @@ def load_policy(path: Path) -> tuple[str, str]:
 
 
 def replay_mutants(seed: int, cases: int):
-    from swarm.sim import Simulator
+    from swarm_evolve.sim import Simulator
 
     result = Simulator(REPO / "missions" / "base_attack_small.yaml", ["run.duration=3"]).run(record=True)
     good = dict(result.replay)
@@ -284,7 +284,7 @@ def replay_mutants(seed: int, cases: int):
 
 
 def load_replay_file(path: Path) -> tuple[str, str]:
-    from swarm.viz import ReplayError, load_replay
+    from swarm_evolve.viz import ReplayError, load_replay
 
     try:
         load_replay(path)

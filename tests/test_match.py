@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swarm import policy as policy_files
-from swarm.match import bootstrap_interval, play_match, summarize, wilson_interval
-from swarm.sim import Simulator
+from swarm_evolve import policy as policy_files
+from swarm_evolve.match import bootstrap_interval, play_match, summarize, wilson_interval
+from swarm_evolve.sim import Simulator
 from tests.conftest import MISSIONS
 
 TWO = str(Path(__file__).parent / "evaluate" / "missions" / "two_policies.yaml")
@@ -80,7 +80,7 @@ def test_match_report_and_worker_independence(files):
     assert one.wins + one.draws + one.losses == 8 and one.team == "blue"
     assert one.opponents == {"red": str(files["red"])}
     sim = Simulator(TWO)
-    from swarm.evaluate import match_seeds
+    from swarm_evolve.evaluate import match_seeds
 
     seeds = match_seeds(0, 8)
     runs = [sim.run(seed=s, policies={"blue": str(files["blue"]), "red": str(files["red"])}) for s in seeds]

@@ -10,8 +10,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import swarm
-from swarm.mission.catalog import missions_dir, packaged_missions
+import swarm_evolve
+from swarm_evolve.mission.catalog import missions_dir, packaged_missions
 from tests.conftest import MISSIONS
 from tests.viz.acmi_reader import read_acmi
 
@@ -24,7 +24,7 @@ def command(name, *args, cwd=None):
 def test_the_package_ships_every_mission_of_the_missions_folder():
     sources = sorted(p.name for p in MISSIONS.iterdir() if p.suffix in (".xml", ".yaml"))
     assert sorted(p.name for paths in packaged_missions().values() for p in paths) == sources
-    installed = Path(swarm.__file__).resolve().parent / "missions"
+    installed = Path(swarm_evolve.__file__).resolve().parent / "missions"
     if installed.is_dir():  # an installed package: its copies are the missions/ files, byte for byte
         assert missions_dir() == installed
         for name in sources:
@@ -61,7 +61,14 @@ def test_version_on_every_command(name):
     done = command(name, "--version")
     assert done.returncode == 0, done.stderr
     assert done.stdout.split()[:2] == [name, importlib.metadata.version("swarm-evolve")]
-    assert swarm.__version__ == importlib.metadata.version("swarm-evolve")
+    assert swarm_evolve.__version__ == importlib.metadata.version("swarm-evolve")
+
+
+def test_the_distribution_installs_one_package_named_apart_from_pypis_swarm():
+    """PyPI's `swarm` is an unrelated game: this project must not install a top-level `swarm`."""
+    files = importlib.metadata.distribution("swarm-evolve").files
+    top = {f.parts[0] for f in files if f.parts[0] != ".." and not f.parts[0].endswith(".dist-info")}
+    assert top == {"swarm_evolve"}
 
 
 @pytest.mark.parametrize("args, usage", [(["train", "--help"], "usage: swarm-evolve [train] "),

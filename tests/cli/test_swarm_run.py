@@ -57,7 +57,7 @@ def test_record_writes_the_replay(tmp_path):
         assert set(replay["kind"]) == {"fixed_wing_6dof", "quadrotor"}
         for key in ("shot_t", "kill_t", "collision_t", "base_hit_t", "team_names", "team_base"):
             assert key in replay
-    from swarm import viz
+    from swarm_evolve import viz
 
     viz.load_replay(path)  # the engine's replay passes the viewer's format check
 

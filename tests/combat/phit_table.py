@@ -20,7 +20,7 @@ import yaml
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT))
 
-import swarm  # noqa: E402
+import swarm_evolve  # noqa: E402
 from tests.combat.combat_helpers import entity, mission, p_hit, shooter  # noqa: E402
 
 RANGES = (10, 25, 50, 75, 100)
@@ -38,7 +38,7 @@ CASES = (
 def measure(tree: dict, trials: int, tmp: Path) -> float:
     path = tmp / "cell.yaml"
     path.write_text(yaml.safe_dump(tree, sort_keys=False))
-    sim = swarm.Simulator(path)
+    sim = swarm_evolve.Simulator(path)
     shots = hits = 0
     for seed in range(trials):
         blue = sim.run(seed=seed).teams["blue"]

@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 
-import swarm
+import swarm_evolve
 from tests.combat.combat_helpers import entity, mission
 from tests.conftest import one_agent_mission
 
@@ -12,7 +12,7 @@ AVOID = {"plugin": "avoidance"}
 
 
 def run(write_mission, tree, seed=None):
-    return swarm.Simulator(write_mission(tree)).run(seed=seed, record=True)
+    return swarm_evolve.Simulator(write_mission(tree)).run(seed=seed, record=True)
 
 
 def converging(safety, interaction="midair_sphere", angle=10.0, lateral=30.0, speed=25.0):

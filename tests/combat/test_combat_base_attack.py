@@ -3,12 +3,12 @@ the defenders engage them."""
 
 import numpy as np
 
-import swarm
+import swarm_evolve
 from tests.conftest import MISSIONS
 
 
 def test_all_zero_policy_flies_straight_and_defenders_engage():
-    sim = swarm.Simulator(MISSIONS / "base_attack.xml")
+    sim = swarm_evolve.Simulator(MISSIONS / "base_attack.xml")
     info = sim.policies["attack"]
     assert info.layers == (102, 200, 200, 50, 3) and info.n_params == 71003 and info.teams == ("blue",)
     result = sim.run(policies={"blue": np.zeros(info.n_params, np.float32)}, record=True)
@@ -30,12 +30,12 @@ def test_all_zero_policy_flies_straight_and_defenders_engage():
 
 def test_untrained_policy_runs_every_mission():
     for path in sorted(MISSIONS.glob("*_small.xml")):
-        result = swarm.Simulator(path).run(seed=2)
+        result = swarm_evolve.Simulator(path).run(seed=2)
         assert result.steps > 0 and all(t.nonfinite == 0 for t in result.teams.values()), path
 
 
 def test_default_mission_flies_plausible_6dof_trajectories():
-    replay = swarm.Simulator(MISSIONS / "base_attack.xml").run(record=True).replay
+    replay = swarm_evolve.Simulator(MISSIONS / "base_attack.xml").run(record=True).replay
     blue = replay["team"] == "blue"
     alive = replay["alive"][:, blue]
     speed = np.linalg.norm(replay["vel"][:, blue], axis=2)[alive]

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-import swarm
+import swarm_evolve
 from tests.combat.combat_helpers import entity, mission
 
 STATION_RADIUS = 200.0
@@ -19,7 +19,7 @@ def defenders(count=4, **autonomy):
 
 def test_stations_cover_the_base_and_are_held(write_mission):
     tree = mission([defenders()], duration=40, blue_base=(-3000, 0, 0), red_base=(0, 0, 0))
-    sim = swarm.Simulator(write_mission(tree))
+    sim = swarm_evolve.Simulator(write_mission(tree))
     final = []
     for seed in range(200):
         replay = sim.run(seed=seed, record=True).replay
@@ -47,7 +47,7 @@ def test_defenders_hold_then_engage_an_arriving_attacker(write_mission):
                       autonomy={"plugin": "waypoints", "mode": "enemy_base", "speed": 25})
     tree = mission([defenders(), attacker], duration=70, blue_base=(-3000, 0, 0), red_base=(0, 0, 0),
                    interactions=["base_collision"])
-    result = swarm.Simulator(write_mission(tree)).run(seed=5, record=True)
+    result = swarm_evolve.Simulator(write_mission(tree)).run(seed=5, record=True)
     replay = result.replay
     t, pos, alive = replay["t"], replay["pos"], replay["alive"]
     gap = np.linalg.norm(pos[:, :4] - pos[:, 4:5], axis=2)  # (T, defender) distance to the attacker
@@ -80,6 +80,6 @@ def test_engaged_defender_matches_altitude_but_not_below_the_floor(write_mission
                    autonomy={"plugin": "defender", "station_radius": 0, "station_altitude": 60,
                              "station_altitude_spread": 0, "pursue": False},
                    controller={"plugin": "simple_quadrotor_lqr"})
-    replay = swarm.Simulator(write_mission(mission([guard, low], duration=30))).run(record=True).replay
+    replay = swarm_evolve.Simulator(write_mission(mission([guard, low], duration=30))).run(record=True).replay
     assert replay["pos"][-1, 0, 2] == pytest.approx(10.0, abs=0.5)
     assert np.hypot(*replay["pos"][-1, 0, :2]) < 1.0  # pursue off: it stayed on its station

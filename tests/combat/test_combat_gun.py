@@ -5,14 +5,14 @@ import math
 import numpy as np
 import pytest
 
-import swarm
+import swarm_evolve
 from tests.combat.combat_helpers import entity, mission, p_hit, shooter, within_binomial
 
 TOUGH = {"plugin": "gun", "hit_points": 1e9}  # a target that survives every hit, so shots keep coming
 
 
 def run(write_mission, tree, seed=None):
-    return swarm.Simulator(write_mission(tree)).run(seed=seed, record=True)
+    return swarm_evolve.Simulator(write_mission(tree)).run(seed=seed, record=True)
 
 
 def target(x, y, z, **extra):
@@ -85,7 +85,7 @@ def test_one_hit_point_kills_and_credits_the_shooter(write_mission):
 
 
 def _hit_rate(write_mission, tree, trials):
-    sim = swarm.Simulator(write_mission(tree))
+    sim = swarm_evolve.Simulator(write_mission(tree))
     shots = hits = 0
     for seed in range(trials):
         blue = sim.run(seed=seed).teams["blue"]

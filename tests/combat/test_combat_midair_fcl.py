@@ -2,7 +2,7 @@
 
 import pytest
 
-import swarm
+import swarm_evolve
 from tests.combat.combat_helpers import entity, mission
 
 
@@ -13,7 +13,7 @@ def pass_by(write_mission, interaction, dy=0.0, dz=0.0, speed=40.0, gap=203.0):
     red = entity("red", gap, dy, 100 + dz, motion="simple_aircraft", heading=180, speed=speed,
                  autonomy={"plugin": "straight", "speed": speed})
     tree = mission([blue, red], duration=5, interactions=[interaction])
-    return swarm.Simulator(write_mission(tree)).run(record=True)
+    return swarm_evolve.Simulator(write_mission(tree)).run(record=True)
 
 
 def test_head_on_at_40_m_s_each_cannot_tunnel(write_mission):
@@ -55,7 +55,7 @@ def test_aircraft_against_a_hovering_quadcopter(write_mission, dy, hit):
     blue = entity("blue", 0, 0, 100, motion="simple_aircraft", speed=25)
     quad = entity("red", 100, dy, 100)
     tree = mission([blue, quad], duration=6, interactions=["midair_fcl"])
-    result = swarm.Simulator(write_mission(tree)).run()
+    result = swarm_evolve.Simulator(write_mission(tree)).run()
     assert (result.teams["red"].midair_collisions == 1) == hit
 
 
@@ -63,6 +63,6 @@ def test_same_team_switch(write_mission):
     a = entity("blue", 0, 0, 50)
     b = entity("blue", 0, 0.3, 50, min_spacing=0)  # rotor diamonds overlap
     tree = mission([a, b], duration=1, interactions=[{"plugin": "midair_fcl", "same_team": False}])
-    assert swarm.Simulator(write_mission(tree)).run().teams["blue"].midair_collisions == 0
+    assert swarm_evolve.Simulator(write_mission(tree)).run().teams["blue"].midair_collisions == 0
     tree = mission([a, b], duration=1, interactions=["midair_fcl"])
-    assert swarm.Simulator(write_mission(tree)).run().teams["blue"].midair_collisions == 2
+    assert swarm_evolve.Simulator(write_mission(tree)).run().teams["blue"].midair_collisions == 2

@@ -5,7 +5,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import swarm
+import swarm_evolve
 from tests.combat.combat_helpers import entity, mission, replay_equal, shooter
 
 SKIRMISH = Path(__file__).parent / "missions" / "skirmish.yaml"
@@ -20,7 +20,7 @@ def attacker(x, z=10.0):
 
 def test_base_hit_scores_50_and_removes_the_attacker(write_mission):
     tree = mission([attacker(4600)], duration=25, interactions=["base_collision"])
-    result = swarm.Simulator(write_mission(tree)).run(record=True)
+    result = swarm_evolve.Simulator(write_mission(tree)).run(record=True)
     blue, replay = result.teams["blue"], result.replay
     assert blue.base_hits == 1 and blue.losses == 1 and blue.survivors == 0
     assert blue.score == pytest.approx(50.0)
@@ -39,7 +39,7 @@ def test_score_formula_on_a_constructed_end_state(write_mission):
         entity("red", 30, 0, 100, min_spacing=0),
         entity("red", 3000, 800, 50),
     ], duration=25, interactions=["base_collision"], red_base=(5000, 0, 0))
-    result = swarm.Simulator(write_mission(tree)).run(record=True)
+    result = swarm_evolve.Simulator(write_mission(tree)).run(record=True)
     blue, red, replay = result.teams["blue"], result.teams["red"], result.replay
     assert (blue.kills, blue.base_hits, blue.survivors) == (1, 1, 1)
     assert (red.kills, red.base_hits, red.survivors, red.losses) == (0, 0, 1, 1)
@@ -51,10 +51,10 @@ def test_score_formula_on_a_constructed_end_state(write_mission):
 
 
 def test_runs_with_weapons_are_deterministic():
-    sim = swarm.Simulator(SKIRMISH)
+    sim = swarm_evolve.Simulator(SKIRMISH)
     a = sim.run(seed=4, record=True)
     b = sim.run(seed=4, record=True)
-    again = swarm.Simulator(SKIRMISH).run(seed=4, record=True)
+    again = swarm_evolve.Simulator(SKIRMISH).run(seed=4, record=True)
     assert a.teams["red"].shots > 0 and a.teams["red"].kills > 0  # the weapons were exercised
     assert replay_equal(a.replay, b.replay) and replay_equal(a.replay, again.replay)
     assert a.teams == b.teams == again.teams

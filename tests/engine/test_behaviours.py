@@ -5,7 +5,7 @@ home."""
 import numpy as np
 import pytest
 
-import swarm
+import swarm_evolve
 from tests.combat.combat_helpers import entity, mission
 
 
@@ -14,7 +14,7 @@ def aircraft(team, x, y, z, autonomy, **extra):
 
 
 def flown(write_mission, entities, duration):
-    return swarm.Simulator(write_mission(mission(entities, duration=duration))).run(record=True).replay
+    return swarm_evolve.Simulator(write_mission(mission(entities, duration=duration))).run(record=True).replay
 
 
 @pytest.mark.parametrize("start_y", [150.0, -200.0])
@@ -95,7 +95,7 @@ def test_retreat_sends_damaged_agents_home(write_mission, health_below, goes_hom
     agent = aircraft("blue", 0, 0, 100, {"plugin": "straight"}, weapon={"plugin": "gun"},
                      safety={"plugin": "retreat", "health_below": health_below, "altitude": 80})
     tree = mission([agent], duration=40, blue_base=(-2000, 0, 0))
-    pos = swarm.Simulator(write_mission(tree)).run(record=True).replay["pos"][:, 0]
+    pos = swarm_evolve.Simulator(write_mission(tree)).run(record=True).replay["pos"][:, 0]
     if goes_home:
         assert pos[-1, 0] < -500 and abs(pos[-1, 2] - 80) < 5
     else:

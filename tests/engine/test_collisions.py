@@ -3,12 +3,12 @@
 import numpy as np
 import pytest
 
-import swarm
+import swarm_evolve
 from tests.conftest import one_agent_mission
 
 
 def run(write_mission, tree, record=True):
-    return swarm.Simulator(write_mission(tree)).run(record=record)
+    return swarm_evolve.Simulator(write_mission(tree)).run(record=record)
 
 
 def quad(x, y, z, team="blue", heading=0.0, **extra):

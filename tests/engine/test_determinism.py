@@ -4,23 +4,23 @@ import numpy as np
 
 import pytest
 
-import swarm
-from swarm import _core
+import swarm_evolve
+from swarm_evolve import _core
 from tests.conftest import MISSIONS
 
 SMALL = MISSIONS / "base_attack_small.xml"
 
 
 def test_same_seed_same_bits():
-    a = swarm.Simulator(SMALL).run(seed=5, record=True)
-    b = swarm.Simulator(SMALL).run(seed=5, record=True)
+    a = swarm_evolve.Simulator(SMALL).run(seed=5, record=True)
+    b = swarm_evolve.Simulator(SMALL).run(seed=5, record=True)
     assert a.teams == b.teams
     for key, value in a.replay.items():
         assert np.array_equal(value, b.replay[key]), key
 
 
 def test_reusing_a_simulator_does_not_leak_state():
-    sim = swarm.Simulator(SMALL)
+    sim = swarm_evolve.Simulator(SMALL)
     first = sim.run(seed=5, record=True)
     sim.run(seed=6)
     again = sim.run(seed=5, record=True)
@@ -29,14 +29,14 @@ def test_reusing_a_simulator_does_not_leak_state():
 
 
 def test_different_seeds_differ():
-    sim = swarm.Simulator(SMALL)
+    sim = swarm_evolve.Simulator(SMALL)
     a = sim.run(seed=1, record=True)
     b = sim.run(seed=2, record=True)
     assert not np.array_equal(a.replay["pos"][0], b.replay["pos"][0])
 
 
 def test_default_seed_is_the_missions():
-    sim = swarm.Simulator(SMALL)
+    sim = swarm_evolve.Simulator(SMALL)
     assert sim.run().seed == sim.mission.run.seed == 1
     assert sim.run().teams == sim.run(seed=1).teams
 
@@ -53,8 +53,8 @@ def test_an_agent_moves_the_same_whatever_its_pack_mates():
             "entities.0.motion={plugin: fixed_wing_6dof, gust_std: 3}", "entities.0.controller.max_speed=150",
             "entities.0.controller.max_pitch_deg=80",
             "entities.0.autonomy={plugin: waypoints, points: [[0, 3000, 0]], speed: 150}"]
-    alone = swarm.Simulator(PHYSICS / "fixed_wing.yaml", dive).run(seed=3, record=True).replay
-    among = swarm.Simulator(PHYSICS / "fixed_wing.yaml", dive + ["entities.0.count=9"]).run(seed=3, record=True).replay
+    alone = swarm_evolve.Simulator(PHYSICS / "fixed_wing.yaml", dive).run(seed=3, record=True).replay
+    among = swarm_evolve.Simulator(PHYSICS / "fixed_wing.yaml", dive + ["entities.0.count=9"]).run(seed=3, record=True).replay
     assert np.array_equal(alone["pos"][:, 0], among["pos"][:, 0])
     assert np.array_equal(alone["att"][:, 0], among["att"][:, 0])
     assert not np.array_equal(among["pos"][:, 0], among["pos"][:, 1])
@@ -62,7 +62,7 @@ def test_an_agent_moves_the_same_whatever_its_pack_mates():
 
 def test_golden_score():
     """Pins one episode's outcome; a change here is a change in simulated behaviour and must be deliberate."""
-    result = swarm.Simulator(MISSIONS / "team_match_small.xml").run(seed=7)
+    result = swarm_evolve.Simulator(MISSIONS / "team_match_small.xml").run(seed=7)
     summary = {name: (t.kills, t.losses, t.base_hits, t.midair_collisions, t.ground_collisions, t.shots, t.hits)
                for name, t in result.teams.items()}
     assert (result.steps, summary) == GOLDEN_TEAM_MATCH_SMALL_SEED_7

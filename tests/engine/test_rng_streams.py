@@ -2,14 +2,14 @@
 
 import numpy as np
 
-import swarm
+import swarm_evolve
 from tests.conftest import MISSIONS
 
 SMALL = MISSIONS / "base_attack_small.yaml"
 
 
 def spawn_positions(overrides):
-    sim = swarm.Simulator(SMALL, overrides)
+    sim = swarm_evolve.Simulator(SMALL, overrides)
     replay = sim.run(seed=4, record=True, ).replay
     return replay["pos"][0], replay["team"]
 
@@ -24,7 +24,7 @@ def test_adding_agents_keeps_the_other_agents_draws():
 
 
 def test_spawns_respect_the_box_and_spacing():
-    sim = swarm.Simulator(MISSIONS / "base_attack.yaml", ["run.duration=1"])
+    sim = swarm_evolve.Simulator(MISSIONS / "base_attack.yaml", ["run.duration=1"])
     pos = sim.run(seed=9, record=True).replay["pos"][0]
     blue = pos[:50]
     assert (blue[:, 0] >= -1050).all() and (blue[:, 0] <= -950).all()

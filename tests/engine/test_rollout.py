@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-import swarm
+import swarm_evolve
 from tests.conftest import MISSIONS
 
 SMALL = MISSIONS / "base_attack_small.yaml"
@@ -17,7 +17,7 @@ def member(sim, name, seed):
 
 @pytest.mark.parametrize("batch", [1, 3, 8])
 def test_rollout_equals_runs_alone(batch):
-    sim = swarm.Simulator(SMALL, ["run.duration=30"])
+    sim = swarm_evolve.Simulator(SMALL, ["run.duration=30"])
     shared = member(sim, "attack", 1)
     seeds = [11 + b for b in range(batch)]
     results = sim.rollout([shared] * batch, seeds, record=True)
@@ -29,7 +29,7 @@ def test_rollout_equals_runs_alone(batch):
 
 
 def test_an_episode_does_not_depend_on_its_batch_mates():
-    sim = swarm.Simulator(SMALL, ["run.duration=30"])
+    sim = swarm_evolve.Simulator(SMALL, ["run.duration=30"])
     a, b = member(sim, "attack", 1), member(sim, "attack", 2)
     mixed = sim.rollout([a, b, a, None, b], [5, 5, 6, 5, 7], record=True)
     alone = sim.rollout([a], [5], record=True)[0]
@@ -42,7 +42,7 @@ def test_an_episode_does_not_depend_on_its_batch_mates():
 
 def test_episodes_that_end_early_leave_the_batch():
     # team_eliminated ends some episodes before others; the rest go on unchanged.
-    sim = swarm.Simulator(SMALL, ["run.duration=60", "entities.1.count=1"])
+    sim = swarm_evolve.Simulator(SMALL, ["run.duration=60", "entities.1.count=1"])
     shared = member(sim, "attack", 3)
     seeds = list(range(6))
     results = sim.rollout([shared] * 6, seeds)
@@ -52,7 +52,7 @@ def test_episodes_that_end_early_leave_the_batch():
 
 
 def test_two_policies_per_episode():
-    sim = swarm.Simulator(MATCH, ["run.duration=20"])
+    sim = swarm_evolve.Simulator(MATCH, ["run.duration=20"])
     names = list(sim.policies)
     assert len(names) == 2
     members = [{names[0]: member(sim, names[0], i)[names[0]], names[1]: member(sim, names[1], 10 + i)[names[1]]}
@@ -63,6 +63,6 @@ def test_two_policies_per_episode():
 
 
 def test_mismatched_lengths_are_an_error():
-    sim = swarm.Simulator(SMALL)
+    sim = swarm_evolve.Simulator(SMALL)
     with pytest.raises(ValueError, match="2 members for 1 seeds"):
         sim.rollout([None, None], [1])

@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import swarm
-from swarm import policy as policy_files
+import swarm_evolve
+from swarm_evolve import policy as policy_files
 from tests.conftest import MISSIONS
 
 SMALL = MISSIONS / "base_attack_small.yaml"
@@ -24,7 +24,7 @@ def trained_like_params(sim, seed=0):
 
 
 def test_stepping_by_hand_equals_run():
-    sim = swarm.Simulator(SMALL, ["run.duration=20"])
+    sim = swarm_evolve.Simulator(SMALL, ["run.duration=20"])
     params = trained_like_params(sim)
     ep = sim.episode(seed=4, policies={"blue": params})
     while not ep.done:
@@ -36,12 +36,12 @@ def test_stepping_by_hand_equals_run():
 def test_external_policy_outputs_match_swarm_run_with_the_policy_file(tmp_path):
     """Blue flown by `external` from the network's outputs, computed outside the engine's policy stage
     between the two phases, ends exactly where `swarm-run --policy` ends with that policy file."""
-    neural = swarm.Simulator(SMALL, ["run.duration=30"])
+    neural = swarm_evolve.Simulator(SMALL, ["run.duration=30"])
     params = trained_like_params(neural)
     path = tmp_path / "blue.npz"
     policy_files.save(path, policy_files.Policy(params, neural.policies["attack"].layers, "tanh"))
 
-    external = swarm.Simulator(SMALL, EXTERNAL)
+    external = swarm_evolve.Simulator(SMALL, EXTERNAL)
     blue = np.flatnonzero(np.asarray(external.model.agent_team) == 0)
     ep = external.episode(seed=9)
     frames = [ep.pos.copy()]
@@ -69,7 +69,7 @@ def test_external_policy_outputs_match_swarm_run_with_the_policy_file(tmp_path):
 
 def test_external_direct_commands_fly_the_commanded_heading():
     # Still air: with gusts the autopilot holds airspeed, and ground speed wanders with the wind.
-    sim = swarm.Simulator(SMALL, ["entities.0.autonomy={plugin: external, input: commands}", "run.duration=40",
+    sim = swarm_evolve.Simulator(SMALL, ["entities.0.autonomy={plugin: external, input: commands}", "run.duration=40",
                                   "entities.1.count=1",
                                   "entities.0.motion={plugin: fixed_wing_6dof, gust_std: 0, actuator_noise: 0}"])
     blue = np.flatnonzero(np.asarray(sim.model.agent_team) == 0)
@@ -87,7 +87,7 @@ def test_external_direct_commands_fly_the_commanded_heading():
 
 
 def test_views_are_zero_copy_and_read_only():
-    sim = swarm.Simulator(SMALL)
+    sim = swarm_evolve.Simulator(SMALL)
     ep = sim.episode(seed=2)
     pos, obs, alive = ep.pos, ep.obs, ep.alive
     before = pos.copy()
@@ -104,7 +104,7 @@ def test_views_are_zero_copy_and_read_only():
 
 
 def test_observations_are_only_for_observing_agents():
-    sim = swarm.Simulator(SMALL)
+    sim = swarm_evolve.Simulator(SMALL)
     ep = sim.episode(seed=2)
     obs = ep.observe()
     red = np.asarray(sim.model.agent_team) == 1
@@ -112,7 +112,7 @@ def test_observations_are_only_for_observing_agents():
 
 
 def test_an_ended_episode_refuses_to_step():
-    ep = swarm.Simulator(SMALL, ["run.duration=0.2"]).episode(seed=1)
+    ep = swarm_evolve.Simulator(SMALL, ["run.duration=0.2"]).episode(seed=1)
     ep.step()
     ep.step()
     assert ep.done

@@ -5,7 +5,7 @@ lost before it enters; every statistic is kept per entity group beside the team'
 import numpy as np
 import pytest
 
-import swarm
+import swarm_evolve
 from tests.combat.combat_helpers import entity, mission, shooter
 
 TOUGH = {"plugin": "gun", "hit_points": 1e9}
@@ -21,11 +21,11 @@ def test_allies_are_not_gun_targets(write_mission):
     # The ally is nearer and dead ahead; only the enemy behind it draws fire.
     tree = three_teams([shooter(yaw_gain=0.0), entity("green", 40, 0, 100, min_spacing=0, weapon=TOUGH),
                         entity("red", 90, 0, 100, min_spacing=0, weapon=TOUGH)], duration=3)
-    result = swarm.Simulator(write_mission(tree)).run(record=True)
+    result = swarm_evolve.Simulator(write_mission(tree)).run(record=True)
     assert len(result.replay["shot_target"]) > 0 and set(result.replay["shot_target"]) == {2}
     # Without the alliance the nearer green agent is the target.
     tree = three_teams(tree["entities"], green_allies=(), duration=3)
-    assert set(swarm.Simulator(write_mission(tree)).run(record=True).replay["shot_target"]) == {1}
+    assert set(swarm_evolve.Simulator(write_mission(tree)).run(record=True).replay["shot_target"]) == {1}
 
 
 def observation(write_mission, allies):
@@ -33,7 +33,7 @@ def observation(write_mission, allies):
                       autonomy={"plugin": "external", "input": "commands"})
     tree = three_teams([observer, entity("green", 40, 0, 100, min_spacing=0),
                         entity("red", 90, 0, 100, min_spacing=0)], green_allies=allies)
-    ep = swarm.Simulator(write_mission(tree)).episode()
+    ep = swarm_evolve.Simulator(write_mission(tree)).episode()
     return ep.observe()[0]
 
 
@@ -52,7 +52,7 @@ def test_ally_bases_are_not_hit(write_mission):
     runner = entity("blue", -100, 5000, 10, motion="simple_aircraft", speed=25, min_spacing=0)
     for allies, hits in ((("blue",), 0), ((), 1)):
         tree = three_teams([runner], green_allies=allies, duration=10, interactions=["base_collision"])
-        assert swarm.Simulator(write_mission(tree)).run().teams["blue"].base_hits == hits
+        assert swarm_evolve.Simulator(write_mission(tree)).run().teams["blue"].base_hits == hits
 
 
 def wave(write_mission, **kw):
@@ -60,7 +60,7 @@ def wave(write_mission, **kw):
                    enter_time=2.0, enter_rate=1.0, **kw)
     tree = mission([entity("blue", 0, 0, 100, motion="simple_aircraft", speed=25), group], duration=10,
                    end_conditions=("time_limit", "team_eliminated"))
-    return swarm.Simulator(write_mission(tree))
+    return swarm_evolve.Simulator(write_mission(tree))
 
 
 def test_wave_enters_at_its_time_and_rate(write_mission):
@@ -79,7 +79,7 @@ def test_wave_enters_at_its_time_and_rate(write_mission):
 def test_waiting_agents_are_not_targets(write_mission):
     tree = mission([shooter(yaw_gain=0.0), entity("red", 50, 0, 100, min_spacing=0, weapon=TOUGH, enter_time=5.0)],
                    duration=8)
-    result = swarm.Simulator(write_mission(tree)).run(record=True)
+    result = swarm_evolve.Simulator(write_mission(tree)).run(record=True)
     shots = result.replay["shot_t"]
     assert len(shots) > 0 and shots.min() > 5.0
 
@@ -89,7 +89,7 @@ def test_groups_have_their_own_statistics(write_mission):
     escort["name"] = "escort"
     tree = mission([escort, entity("blue", -500, 0, 100, min_spacing=0), entity("red", 50, 0, 100, min_spacing=0)],
                    duration=3)
-    result = swarm.Simulator(write_mission(tree)).run()
+    result = swarm_evolve.Simulator(write_mission(tree)).run()
     assert list(result.groups) == ["escort", "blue.1", "red.0"]
     assert result.groups["escort"].kills == result.teams["blue"].kills == 1
     assert result.groups["blue.1"].shots == 0 and result.groups["blue.1"].survivors == 1
@@ -101,7 +101,7 @@ def test_groups_have_their_own_statistics(write_mission):
 
 
 def test_replay_names_each_agents_group(write_mission, tmp_path):
-    from swarm.viz.replay import load_replay
+    from swarm_evolve.viz.replay import load_replay
 
     result = wave(write_mission).run(record=True)
     path = tmp_path / "r.npz"

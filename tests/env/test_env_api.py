@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from pettingzoo.test import parallel_api_test, parallel_seed_test
 
-from swarm.env import ParallelEnv
+from swarm_evolve.env import ParallelEnv
 from tests.conftest import MISSIONS
 
 SMALL_MISSIONS = [MISSIONS / "base_attack_small.yaml", MISSIONS / "team_match_small.yaml"]

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from swarm.env import ParallelEnv
+from swarm_evolve.env import ParallelEnv
 from tests.conftest import MISSIONS
 
 SMALL = MISSIONS / "base_attack_small.yaml"

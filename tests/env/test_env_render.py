@@ -2,10 +2,10 @@
 
 import numpy as np
 
-from swarm.env import ParallelEnv
-from swarm.viz.raster import FrameRenderer
-from swarm.viz.replay import validate_replay
-from swarm.viz.scene import build_scene
+from swarm_evolve.env import ParallelEnv
+from swarm_evolve.viz.raster import FrameRenderer
+from swarm_evolve.viz.replay import validate_replay
+from swarm_evolve.viz.scene import build_scene
 from tests.conftest import MISSIONS
 
 

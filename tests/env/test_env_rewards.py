@@ -10,9 +10,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import swarm
-from swarm import policy as policy_files
-from swarm.env import ParallelEnv
+import swarm_evolve
+from swarm_evolve import policy as policy_files
+from swarm_evolve.env import ParallelEnv
 from tests.conftest import MISSIONS
 
 SMALL = MISSIONS / "base_attack_small.yaml"
@@ -21,7 +21,7 @@ MATCH = MISSIONS / "team_match_small.yaml"
 
 def saved_policy(tmp_path, mission, name, seed):
     """A policy that flies somewhere (weights large enough to saturate some tanh units), saved as a file."""
-    sim = swarm.Simulator(mission)
+    sim = swarm_evolve.Simulator(mission)
     rng = np.random.default_rng(seed)
     params = (sim.initial_params(name) * 3 + rng.normal(0, 0.02, sim.policies[name].n_params)).astype(np.float32)
     path = tmp_path / f"{name}.npz"

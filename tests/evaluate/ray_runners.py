@@ -4,7 +4,7 @@ module's name depends on how pytest imported it)."""
 import os
 import time
 
-from swarm.evaluate import rollout
+from swarm_evolve.evaluate import rollout
 
 
 def stall_once_at(folder, sim, members, seeds):

@@ -8,12 +8,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swarm.evaluate import (Distribution, EpisodeJob, ExplicitMember, LocalPool, Opponent, SeededMember,
+from swarm_evolve.evaluate import (Distribution, EpisodeJob, ExplicitMember, LocalPool, Opponent, SeededMember,
                             SampleResult)
-from swarm.layout import policy_layout
-from swarm.optim import make_member
-from swarm.sim import Simulator
-from swarm.evaluate.ray_pool import RayPool
+from swarm_evolve.layout import policy_layout
+from swarm_evolve.optim import make_member
+from swarm_evolve.sim import Simulator
+from swarm_evolve.evaluate.ray_pool import RayPool
 from tests.train.crashing_runner import crash_once_at
 
 MISSION = Path(__file__).parents[1] / "train" / "missions" / "train_small.yaml"

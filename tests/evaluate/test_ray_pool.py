@@ -13,13 +13,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swarm.evaluate import Distribution, EpisodeJob, LocalPool, SeededMember
-from swarm.evaluate.ray_pool import MAX_EPISODES, MIN_EPISODES, RayPool, chunk_jobs
-from swarm.layout import policy_layout
-from swarm.sim import Simulator
-from swarm.train import TIMING_COLUMNS, TrainConfig, Trainer
-from swarm.train.run_folder import load_checkpoint
-from swarm.train.skipped import told_fitness
+from swarm_evolve.evaluate import Distribution, EpisodeJob, LocalPool, SeededMember
+from swarm_evolve.evaluate.ray_pool import MAX_EPISODES, MIN_EPISODES, RayPool, chunk_jobs
+from swarm_evolve.layout import policy_layout
+from swarm_evolve.sim import Simulator
+from swarm_evolve.train import TIMING_COLUMNS, TrainConfig, Trainer
+from swarm_evolve.train.run_folder import load_checkpoint
+from swarm_evolve.train.skipped import told_fitness
 from tests.evaluate.ray_runners import stall_once_at, straggle_at
 
 MISSION = Path(__file__).parents[1] / "train" / "missions" / "train_small.yaml"
@@ -153,7 +153,7 @@ def test_bad_ray_settings_exit_2_with_one_line(tmp_path, args, fragment):
 
 
 def test_without_ray_installed_the_backend_is_one_error_line(tmp_path, monkeypatch, capsys):
-    from swarm.cli.evolve import main
+    from swarm_evolve.cli.evolve import main
 
     monkeypatch.setitem(sys.modules, "ray", None)  # import ray now raises ImportError
     assert main([str(MISSION), "--backend", "ray", "--out", str(tmp_path / "run"), "--quiet"]) == 2

@@ -7,10 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swarm.evaluate import EpisodeJob, EvaluationContext, ExplicitMember, run_job
-from swarm.layout import LayoutError, mission_layout, policy_layout
-from swarm.mission import load_mission
-from swarm.sim import Simulator
+from swarm_evolve.evaluate import EpisodeJob, EvaluationContext, ExplicitMember, run_job
+from swarm_evolve.layout import LayoutError, mission_layout, policy_layout
+from swarm_evolve.mission import load_mission
+from swarm_evolve.sim import Simulator
 
 HERE = Path(__file__).parent
 TRAIN_SMALL = HERE.parent / "train" / "missions" / "train_small.yaml"
@@ -43,7 +43,7 @@ def test_copies_keep_the_networks_precision(copies):
 
 
 def _bf16_units() -> bool:
-    from swarm import _core
+    from swarm_evolve import _core
     return _core._testing.bf16_kernel() != "fp32"
 
 

@@ -7,11 +7,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swarm.errors import MissionError
-from swarm.evaluate import EpisodeJob, EvaluationContext, ExplicitMember, run_job
-from swarm.layout import mission_layout, policy_layout
-from swarm.mission import load_mission
-from swarm.sim import Simulator
+from swarm_evolve.errors import MissionError
+from swarm_evolve.evaluate import EpisodeJob, EvaluationContext, ExplicitMember, run_job
+from swarm_evolve.layout import mission_layout, policy_layout
+from swarm_evolve.mission import load_mission
+from swarm_evolve.sim import Simulator
 
 TUNED = Path(__file__).parent / "missions" / "tuned.yaml"
 P = 851  # the 102-8-3 network

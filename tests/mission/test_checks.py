@@ -3,14 +3,14 @@ error names the file, line and key and what was expected; warnings are located t
 
 import pytest
 
-import swarm
-from swarm.cli import run as cli_run
+import swarm_evolve
+from swarm_evolve.cli import run as cli_run
 from tests.conftest import MISSIONS, one_agent_mission
 
 
 def error_of(path) -> str:
-    with pytest.raises(swarm.MissionError) as info:
-        swarm.load_mission(path)
+    with pytest.raises(swarm_evolve.MissionError) as info:
+        swarm_evolve.load_mission(path)
     return str(info.value)
 
 
@@ -67,7 +67,7 @@ def test_spawn_box_below_the_ground(write_mission, z, ground):
 def test_just_above_the_ground_is_fine(write_mission):
     tree = one_agent_mission(spawn={"x": [0, 0], "y": [0, 0], "z": [0.5, 50]})
     tree["interactions"] = [{"plugin": "ground_collision"}]
-    swarm.load_mission(write_mission(tree))
+    swarm_evolve.load_mission(write_mission(tree))
 
 
 @pytest.mark.parametrize("count, box, spacing, fits", [
@@ -81,7 +81,7 @@ def test_min_spacing_that_cannot_fit(write_mission, count, box, spacing, fits):
     spawn = dict(zip("xyz", box))
     path = write_mission(one_agent_mission(count=count, spawn=spawn, min_spacing=spacing))
     if fits:
-        swarm.load_mission(path)
+        swarm_evolve.load_mission(path)
         return
     message = error_of(path)
     assert message.startswith(f"{path}:{line_of(path, 'min_spacing')}: entities[0].min_spacing: {count} agents "
@@ -101,7 +101,7 @@ def test_allies_must_be_other_teams(write_mission):
 
 
 def warnings_of(write_mission, tree) -> tuple[str, ...]:
-    return swarm.load_mission(write_mission(tree)).warnings
+    return swarm_evolve.load_mission(write_mission(tree)).warnings
 
 
 def test_unarmed_team_without_base_hits_warns(write_mission):
@@ -113,7 +113,7 @@ def test_end_condition_that_cannot_trigger_warns(write_mission):
     tree = one_agent_mission()
     tree["run"]["end_conditions"] = ["time_limit", "team_eliminated"]
     path = write_mission(tree)
-    warning = next(w for w in swarm.load_mission(path).warnings if "team_eliminated" in w)
+    warning = next(w for w in swarm_evolve.load_mission(path).warnings if "team_eliminated" in w)
     assert warning.startswith(f"{path}:{line_of(path, '- team_eliminated')}: run.end_conditions[1]: team_eliminated "
                               "cannot trigger")
 
@@ -129,7 +129,7 @@ def test_wave_after_the_end_and_team_without_enemy_warn(write_mission):
 @pytest.mark.parametrize("name", ["base_attack_small", "team_match_small", "base_attack", "team_match"])
 def test_shipped_missions_have_no_warnings(name):
     for suffix in ("xml", "yaml"):
-        assert swarm.load_mission(MISSIONS / f"{name}.{suffix}").warnings == ()
+        assert swarm_evolve.load_mission(MISSIONS / f"{name}.{suffix}").warnings == ()
 
 
 def test_check_prints_agents_policies_and_warnings(capsys, write_mission):

@@ -5,7 +5,7 @@ import re
 
 import pytest
 
-import swarm
+import swarm_evolve
 from tests.conftest import MISSIONS, one_agent_mission
 
 BASE_XML = (MISSIONS / "base_attack_small.xml").read_text()
@@ -33,9 +33,9 @@ def line_of(path, needle: str) -> int:
     raise AssertionError(needle)
 
 
-def error_of(path, overrides=None) -> swarm.MissionError:
-    with pytest.raises(swarm.MissionError) as info:
-        swarm.load_mission(path, overrides)
+def error_of(path, overrides=None) -> swarm_evolve.MissionError:
+    with pytest.raises(swarm_evolve.MissionError) as info:
+        swarm_evolve.load_mission(path, overrides)
     return info.value
 
 

@@ -7,9 +7,9 @@ import time
 
 import pytest
 
-import swarm
-from swarm.mission import limits
-from swarm.sim import Simulator
+import swarm_evolve
+from swarm_evolve.mission import limits
+from swarm_evolve.sim import Simulator
 from tests.conftest import MISSIONS
 
 YAML = (MISSIONS / "base_attack_small.yaml").read_text()
@@ -24,8 +24,8 @@ def write(tmp_path, name: str, data) -> str:
 
 
 def error(path, overrides=None) -> str:
-    with pytest.raises(swarm.MissionError) as info:
-        swarm.load_mission(path, overrides)
+    with pytest.raises(swarm_evolve.MissionError) as info:
+        swarm_evolve.load_mission(path, overrides)
     message = str(info.value)
     assert "\n" not in message and message.startswith(str(path))
     return message
@@ -34,7 +34,7 @@ def error(path, overrides=None) -> str:
 def test_xml_in_iso_8859_1_and_utf_16_loads(tmp_path):
     latin = write(tmp_path, "l.xml", ('<?xml version="1.0" encoding="ISO-8859-1"?><!-- caf\xe9 -->' + XML_BODY).encode("latin-1"))
     utf16 = write(tmp_path, "u.xml", ('<?xml version="1.0" encoding="UTF-16"?>' + XML_BODY).encode("utf-16"))
-    specs = [dataclasses.replace(swarm.load_mission(p), source="") for p in (latin, utf16, MISSIONS / "base_attack_small.xml")]
+    specs = [dataclasses.replace(swarm_evolve.load_mission(p), source="") for p in (latin, utf16, MISSIONS / "base_attack_small.xml")]
     assert specs[0] == specs[1] == specs[2]
 
 
@@ -119,14 +119,14 @@ def test_only_ascii_decimal_numbers_are_numbers(tmp_path, text):
 
 @pytest.mark.parametrize("spelling", ["1e-1", "1E-1", "0.1", ".1", "+1e-1", "10e-2"])
 def test_every_ordinary_float_spelling_is_a_float(tmp_path, spelling):
-    in_file = swarm.load_mission(write(tmp_path, "f.yaml", YAML.replace("dt: 0.1", f"dt: {spelling}", 1)))
-    overridden = swarm.load_mission(MISSIONS / "base_attack_small.yaml", [f"run.dt={spelling}"])
+    in_file = swarm_evolve.load_mission(write(tmp_path, "f.yaml", YAML.replace("dt: 0.1", f"dt: {spelling}", 1)))
+    overridden = swarm_evolve.load_mission(MISSIONS / "base_attack_small.yaml", [f"run.dt={spelling}"])
     assert in_file.run.dt == overridden.run.dt == pytest.approx(0.1)
-    assert swarm.load_mission(MISSIONS / "base_attack_small.yaml", ["run.dt=1e-6"]).run.dt == 1e-6
+    assert swarm_evolve.load_mission(MISSIONS / "base_attack_small.yaml", ["run.dt=1e-6"]).run.dt == 1e-6
 
 
 def test_one_hundred_thousand_agents_spawn_in_seconds():
-    mission = swarm.load_mission(MISSIONS / "base_attack_small.yaml",
+    mission = swarm_evolve.load_mission(MISSIONS / "base_attack_small.yaml",
                                  ["entities.0.count=100000", "run.duration=0.1", "entities.0.spawn.x=[-20000,20000]",
                                   "entities.0.spawn.y=[-20000,20000]",
                                   # no network to run; `external` still uses the policy block (checks.py)

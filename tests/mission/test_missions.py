@@ -5,7 +5,7 @@ import dataclasses
 import numpy as np
 import pytest
 
-import swarm
+import swarm_evolve
 from tests.conftest import MISSIONS
 
 XML_FILES = sorted(MISSIONS.glob("*.xml"))
@@ -21,23 +21,23 @@ def test_every_mission_has_both_syntaxes():
 
 @pytest.mark.parametrize("xml_path", XML_FILES, ids=lambda p: p.stem)
 def test_twins_give_the_same_spec(xml_path):
-    from_xml = swarm.load_mission(xml_path)
-    from_yaml = swarm.load_mission(xml_path.with_suffix(".yaml"))
+    from_xml = swarm_evolve.load_mission(xml_path)
+    from_yaml = swarm_evolve.load_mission(xml_path.with_suffix(".yaml"))
     assert dataclasses.replace(from_xml, source="") == dataclasses.replace(from_yaml, source="")
     assert from_xml.name == xml_path.stem
 
 
 @pytest.mark.parametrize("xml_path", XML_FILES, ids=lambda p: p.stem)
 def test_twins_give_identical_episodes(xml_path):
-    a = swarm.Simulator(xml_path).run(seed=11, record=True)
-    b = swarm.Simulator(xml_path.with_suffix(".yaml")).run(seed=11, record=True)
+    a = swarm_evolve.Simulator(xml_path).run(seed=11, record=True)
+    b = swarm_evolve.Simulator(xml_path.with_suffix(".yaml")).run(seed=11, record=True)
     assert a.teams == b.teams and a.steps == b.steps
     for key in ("pos", "vel", "att", "alive"):
         assert np.array_equal(a.replay[key], b.replay[key])
 
 
 def test_paper_sizes_of_base_attack():
-    spec = swarm.load_mission(MISSIONS / "base_attack.xml")
+    spec = swarm_evolve.load_mission(MISSIONS / "base_attack.xml")
     assert spec.run.dt == 0.1 and spec.run.duration == 200
     counts = {e.team: e.count for e in spec.entities}
     assert counts == {"blue": 50, "red": 20}
@@ -46,7 +46,7 @@ def test_paper_sizes_of_base_attack():
 
 
 def test_defaults_are_filled_from_the_registry():
-    spec = swarm.load_mission(MISSIONS / "base_attack_small.yaml")
+    spec = swarm_evolve.load_mission(MISSIONS / "base_attack_small.yaml")
     blue = spec.entities[0]
     assert blue.motion.params["max_thrust"] == 50.0 and blue.motion.params["max_h_lambda"] == 1.0
     assert spec.score.name == "combat_score" and spec.score.params["kill"] == 10.0
@@ -55,12 +55,12 @@ def test_defaults_are_filled_from_the_registry():
 def test_controller_defaults_to_the_motion_models_own(write_mission):
     from tests.conftest import one_agent_mission
 
-    spec = swarm.load_mission(write_mission(one_agent_mission()))
+    spec = swarm_evolve.load_mission(write_mission(one_agent_mission()))
     assert spec.entities[0].controller.name == "simple_aircraft_pid"
 
 
 def test_overrides_change_values_by_name_and_index():
-    spec = swarm.load_mission(MISSIONS / "base_attack_small.xml",
+    spec = swarm_evolve.load_mission(MISSIONS / "base_attack_small.xml",
                               ["run.duration=30", "teams.red.base_radius=40", "entities.blue.count=3",
                                "entities.1.motion.max_rotor=1100", "score.kill=5"])
     assert spec.run.duration == 30.0
@@ -68,14 +68,14 @@ def test_overrides_change_values_by_name_and_index():
     assert spec.entities[0].count == 3
     assert spec.entities[1].motion.params["max_rotor"] == 1100.0
     assert spec.score.params["kill"] == 5.0
-    assert swarm.load_mission(MISSIONS / "base_attack_small.xml", {"run.seed": 9}).run.seed == 9
+    assert swarm_evolve.load_mission(MISSIONS / "base_attack_small.xml", {"run.seed": 9}).run.seed == 9
 
 
 @pytest.mark.parametrize("xml_path", XML_FILES, ids=lambda p: p.stem)
 def test_dumped_mission_loads_to_the_same_spec(xml_path, tmp_path):
-    from swarm.mission.dump import dump_yaml
+    from swarm_evolve.mission.dump import dump_yaml
 
-    spec = swarm.load_mission(xml_path, ["run.duration=12"])
+    spec = swarm_evolve.load_mission(xml_path, ["run.duration=12"])
     path = tmp_path / "resolved.yaml"
     path.write_text(dump_yaml(spec))
-    assert dataclasses.replace(swarm.load_mission(path), source="") == dataclasses.replace(spec, source="")
+    assert dataclasses.replace(swarm_evolve.load_mission(path), source="") == dataclasses.replace(spec, source="")

@@ -5,8 +5,8 @@ from pathlib import Path
 
 import pytest
 
-import swarm
-from swarm.mission.dump import dump_yaml
+import swarm_evolve
+from swarm_evolve.mission.dump import dump_yaml
 
 TUNED = Path(__file__).parents[1] / "layout" / "missions" / "tuned"
 YAML = TUNED.with_suffix(".yaml").read_text()
@@ -28,8 +28,8 @@ def line_of(path: Path, needle: str) -> int:
 
 
 def test_xml_and_yaml_twins_give_one_section():
-    from_yaml = swarm.load_mission(TUNED.with_suffix(".yaml")).optimize
-    from_xml = swarm.load_mission(TUNED.with_suffix(".xml")).optimize
+    from_yaml = swarm_evolve.load_mission(TUNED.with_suffix(".yaml")).optimize
+    from_xml = swarm_evolve.load_mission(TUNED.with_suffix(".xml")).optimize
     assert from_yaml == from_xml
     assert from_yaml.team == "blue" and from_yaml.weights[0].copies == "per_group"
     heading, altitude = from_yaml.gains
@@ -38,15 +38,15 @@ def test_xml_and_yaml_twins_give_one_section():
 
 
 def test_a_mission_without_the_section_has_none_and_its_dump_adds_none(tmp_path):
-    spec = swarm.load_mission(Path(__file__).parents[2] / "missions" / "base_attack_small.yaml")
+    spec = swarm_evolve.load_mission(Path(__file__).parents[2] / "missions" / "base_attack_small.yaml")
     assert spec.optimize is None and "optimize" not in dump_yaml(spec)
 
 
 def test_the_dump_reads_back_to_the_same_section(tmp_path):
-    spec = swarm.load_mission(TUNED.with_suffix(".yaml"))
+    spec = swarm_evolve.load_mission(TUNED.with_suffix(".yaml"))
     path = tmp_path / "dumped.yaml"
     path.write_text(dump_yaml(spec))
-    assert swarm.load_mission(path).optimize == spec.optimize
+    assert swarm_evolve.load_mission(path).optimize == spec.optimize
 
 
 YAML_ERRORS = [
@@ -94,8 +94,8 @@ YAML_ERRORS = [
 @pytest.mark.parametrize("old, new, needle, message", YAML_ERRORS, ids=[e[2] for e in YAML_ERRORS])
 def test_yaml_errors_name_file_line_key_and_expectation(tmp_path, old, new, needle, message):
     path = with_change(tmp_path, YAML, old, new, ".yaml")
-    with pytest.raises(swarm.MissionError) as info:
-        swarm.load_mission(path)
+    with pytest.raises(swarm_evolve.MissionError) as info:
+        swarm_evolve.load_mission(path)
     assert str(info.value).startswith(f"{path}:{line_of(path, needle)}: ")
     assert message in str(info.value)
 
@@ -103,23 +103,23 @@ def test_yaml_errors_name_file_line_key_and_expectation(tmp_path, old, new, need
 def test_a_gain_set_twice_is_refused(tmp_path):
     twice = "  - team: blue\n    slot: controller\n    param: heading_kp\n  - entity: 2"
     path = with_change(tmp_path, YAML, "  - entity: 2", twice, ".yaml")
-    with pytest.raises(swarm.MissionError, match=r"optimize.gains\[1\]: entities\[0\].controller.heading_kp is "
+    with pytest.raises(swarm_evolve.MissionError, match=r"optimize.gains\[1\]: entities\[0\].controller.heading_kp is "
                                                  r"already set by gains\[0\]; expected each parameter in one gain"):
-        swarm.load_mission(path)
+        swarm_evolve.load_mission(path)
 
 
 def test_an_empty_section_is_refused(tmp_path):
     start = YAML.index("optimize:")
     path = tmp_path / "m.yaml"
     path.write_text(YAML[:start] + "optimize: {team: blue}\n")
-    with pytest.raises(swarm.MissionError, match="optimize: declares nothing to train; expected a 'weights' or a "
+    with pytest.raises(swarm_evolve.MissionError, match="optimize: declares nothing to train; expected a 'weights' or a "
                                                  "'gains' entry"):
-        swarm.load_mission(path)
+        swarm_evolve.load_mission(path)
 
 
 def test_xml_errors_name_the_line(tmp_path):
     path = with_change(tmp_path, XML, 'param="altitude_gain"', 'param="stop_radius"', ".xml")
-    with pytest.raises(swarm.MissionError) as info:
-        swarm.load_mission(path)
+    with pytest.raises(swarm_evolve.MissionError) as info:
+        swarm_evolve.load_mission(path)
     assert str(info.value).startswith(f"{path}:{line_of(path, 'stop_radius')}: optimize.gains[1].param: parameter "
                                       f"'stop_radius' of controller plugin 'simple_quadrotor_lqr' is not tunable")

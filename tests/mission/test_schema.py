@@ -7,10 +7,10 @@ import math
 
 import pytest
 
-import swarm
-from swarm import _core
-from swarm.mission import schema
-from swarm.mission.dump import dump_yaml
+import swarm_evolve
+from swarm_evolve import _core
+from swarm_evolve.mission import schema
+from swarm_evolve.mission.dump import dump_yaml
 from tests.conftest import MISSIONS, one_agent_mission
 
 SMALL = MISSIONS / "base_attack_small.xml"
@@ -51,7 +51,7 @@ def test_the_sections_are_the_engines_tables():
 
 @pytest.mark.parametrize("mission", sorted(MISSIONS.glob("*.yaml")), ids=lambda p: p.stem)
 def test_the_engine_receives_every_field(mission):
-    spec = swarm.load_mission(mission)
+    spec = swarm_evolve.load_mission(mission)
     sent = spec.engine_config()
     back = engine_view(spec)
     for key in ("run", "teams", "groups", "policies"):
@@ -69,11 +69,11 @@ def test_a_field_with_a_default_is_carried_from_file_to_engine(tmp_path, section
     place, in_spec, in_engine = PLACES[section]
     value = field.default + 1  # in range for every such field today; the assertion below says if not
     assert field.hi is None or value <= field.hi
-    spec = swarm.load_mission(SMALL, [f"{place}.{field.name}={value}"])
+    spec = swarm_evolve.load_mission(SMALL, [f"{place}.{field.name}={value}"])
     assert getattr(in_spec(spec), field.name) == value
     dumped = tmp_path / "dumped.yaml"
     dumped.write_text(dump_yaml(spec))
-    reread = swarm.load_mission(dumped)  # written, since it differs from the default, and read back
+    reread = swarm_evolve.load_mission(dumped)  # written, since it differs from the default, and read back
     assert dataclasses.replace(reread, source=spec.source) == spec
     assert in_engine(engine_view(spec))[field.name] == value
 
@@ -84,7 +84,7 @@ def test_compile_converts_the_missions_form_as_python_did(write_mission):
     assert math.radians(2.3) != 2.3 * math.pi / 180  # a heading the two roundings tell apart
     tree = one_agent_mission(count=3, heading_deg=2.3, min_spacing=0,
                              spawn={"x": [-300, -290], "y": [5, 5], "z": [100, 120]})
-    spec = swarm.load_mission(write_mission(tree))
+    spec = swarm_evolve.load_mission(write_mission(tree))
     data = _core.Data(_core.Model(spec.engine_config()))
     data.reset(7)
     assert (data.att[:, 2] == math.radians(2.3)).all()  # a point-mass aircraft keeps the heading it is given

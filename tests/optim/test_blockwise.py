@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from swarm.optim import CEM, ES, GASS, make_member
-from swarm.optim.blockwise import Blockwise, BlockPopulation
-from swarm.optim.population import make_noise
+from swarm_evolve.optim import CEM, ES, GASS, make_member
+from swarm_evolve.optim.blockwise import Blockwise, BlockPopulation
+from swarm_evolve.optim.population import make_noise
 
 SS = np.random.SeedSequence
 

@@ -1,6 +1,6 @@
 import numpy as np
 
-from swarm.optim import CEM
+from swarm_evolve.optim import CEM
 
 
 def test_cem_update_matches_hand_computation():

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from swarm.optim import centered_ranks, exp_centered_ranks
+from swarm_evolve.optim import centered_ranks, exp_centered_ranks
 
 
 def test_range_and_endpoints():

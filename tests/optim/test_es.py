@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from swarm.optim import ES
+from swarm_evolve.optim import ES
 
 
 def _noise(seed, p):

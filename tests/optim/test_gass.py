@@ -2,9 +2,9 @@ import numpy as np
 import pytest
 from numpy.polynomial.hermite_e import hermegauss
 
-from swarm.optim import GASS
-from swarm.optim import Population
-from swarm.optim.gass import TMoments, gass_step, population_moments, solve_2x2
+from swarm_evolve.optim import GASS
+from swarm_evolve.optim import Population
+from swarm_evolve.optim.gass import TMoments, gass_step, population_moments, solve_2x2
 
 
 def exact_fisher(mu, var):

@@ -2,7 +2,7 @@ import pickle
 
 import numpy as np
 
-from swarm.optim import ES, GASS, Population, make_member
+from swarm_evolve.optim import ES, GASS, Population, make_member
 
 
 def test_noise_is_the_documented_generator():

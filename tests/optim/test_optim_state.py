@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from swarm.optim import make_optimizer
+from swarm_evolve.optim import make_optimizer
 
 # One configuration per optimizer that exercises every piece of state (schedules, Adam, growth).
 CASES = {

@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from swarm.optim import CEM, ES, GASS, OPTIMIZERS, make_optimizer
+from swarm_evolve.optim import CEM, ES, GASS, OPTIMIZERS, make_optimizer
 
 X0 = np.zeros(5)
 

@@ -3,7 +3,7 @@ import pytest
 
 pytest.importorskip("cma")
 
-from swarm.optim import OPTIMIZERS, ExplicitPopulation, make_optimizer  # noqa: E402
+from swarm_evolve.optim import OPTIMIZERS, ExplicitPopulation, make_optimizer  # noqa: E402
 
 
 def _build():

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-import swarm
+import swarm_evolve
 
 MISSIONS = Path(__file__).resolve().parent / "missions"
 G = 9.81
@@ -17,7 +17,7 @@ G = 9.81
 
 @dataclass
 class Flight:
-    result: swarm.sim.EpisodeResult
+    result: swarm_evolve.sim.EpisodeResult
     t: np.ndarray    # (T,)
     pos: np.ndarray  # (T, 3) ENU, agent 0
     vel: np.ndarray  # (T, 3)
@@ -34,7 +34,7 @@ class Flight:
 
 
 def fly(mission: str, *overrides: str, seed: int | None = None) -> Flight:
-    result = swarm.Simulator(MISSIONS / mission, list(overrides)).run(seed=seed, record=True)
+    result = swarm_evolve.Simulator(MISSIONS / mission, list(overrides)).run(seed=seed, record=True)
     rp = result.replay
     return Flight(result, rp["t"], rp["pos"][:, 0], rp["vel"][:, 0], rp["att"][:, 0], rp)
 

@@ -5,7 +5,7 @@ numpy's long double (80-bit on x86), so their own rounding does not count agains
 import numpy as np
 import pytest
 
-from swarm import _core
+from swarm_evolve import _core
 
 
 LD = np.longdouble

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from physics_helpers import G
-from swarm import registry
+from swarm_evolve import registry
 
 P = {p.name: p.default_value for p in registry.find("motion", "fixed_wing_6dof").params}
 WEIGHT = P["mass"] * G

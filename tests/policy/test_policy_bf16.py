@@ -7,8 +7,8 @@ import warnings
 import numpy as np
 import pytest
 
-from swarm import MissionError, _core, policy
-from swarm.sim import Simulator
+from swarm_evolve import MissionError, _core, policy
+from swarm_evolve.sim import Simulator
 from tests.conftest import MISSIONS
 from tests.policy.conftest import NEURAL_SMALL, mission_tree, numpy_mlp, observe
 

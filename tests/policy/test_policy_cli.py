@@ -5,8 +5,8 @@ import json
 import numpy as np
 import pytest
 
-from swarm import policy
-from swarm.cli.run import main
+from swarm_evolve import policy
+from swarm_evolve.cli.run import main
 from tests.policy.conftest import NEURAL_SMALL
 
 MISSION = str(NEURAL_SMALL)

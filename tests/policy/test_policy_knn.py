@@ -4,7 +4,7 @@ uses for small grids (`packed`), which must give the same neighbours."""
 import numpy as np
 import pytest
 
-from swarm import _core
+from swarm_evolve import _core
 
 
 def brute_force(pos, team, k, sensor_range=0.0):

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-from swarm import MissionError, policy
-from swarm.sim import Simulator
+from swarm_evolve import MissionError, policy
+from swarm_evolve.sim import Simulator
 from tests.policy.conftest import observe, NEURAL_SMALL, THREE_AGENTS, mission_tree, numpy_mlp
 
 

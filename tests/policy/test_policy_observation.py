@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from swarm import _core
-from swarm.sim import Simulator
+from swarm_evolve import _core
+from swarm_evolve.sim import Simulator
 from tests.policy.conftest import observe, NEURAL_SMALL, THREE_AGENTS, mission_tree, reference_observation
 
 

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from swarm import policy
-from swarm.policy import PolicyError
-from swarm.sim import Simulator
+from swarm_evolve import policy
+from swarm_evolve.policy import PolicyError
+from swarm_evolve.sim import Simulator
 from tests.policy.conftest import NEURAL_SMALL, mission_tree
 
 N = 71_003

@@ -10,11 +10,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swarm import policy as policy_files
-from swarm.evaluate import test_seeds as seeds_of_test_stream
-from swarm.mission import load_mission
-from swarm.mission.dump import content_hash
-from swarm.sim import Simulator
+from swarm_evolve import policy as policy_files
+from swarm_evolve.evaluate import test_seeds as seeds_of_test_stream
+from swarm_evolve.mission import load_mission
+from swarm_evolve.mission.dump import content_hash
+from swarm_evolve.sim import Simulator
 
 ROOT = Path(__file__).resolve().parents[2]
 SHIPPED = ROOT / "policies" / "base_attack.npz"

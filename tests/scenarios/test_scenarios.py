@@ -5,7 +5,7 @@ that each fight both others, attackers that come in waves."""
 import numpy as np
 import pytest
 
-import swarm
+import swarm_evolve
 from tests.conftest import MISSIONS
 
 SCENARIOS = ("escorted_strike", "free_for_all", "base_attack_large")
@@ -14,7 +14,7 @@ SCENARIOS = ("escorted_strike", "free_for_all", "base_attack_large")
 @pytest.mark.parametrize("name", SCENARIOS)
 def test_scenario_loads_in_both_syntaxes_without_warnings(name):
     for suffix in ("xml", "yaml"):
-        spec = swarm.load_mission(MISSIONS / f"{name}.{suffix}")
+        spec = swarm_evolve.load_mission(MISSIONS / f"{name}.{suffix}")
         assert spec.warnings == ()
 
 
@@ -23,7 +23,7 @@ def team_of(replay, rows):
 
 
 def test_escorted_strike():
-    result = swarm.Simulator(MISSIONS / "escorted_strike.xml").run(record=True)
+    result = swarm_evolve.Simulator(MISSIONS / "escorted_strike.xml").run(record=True)
     replay = result.replay
     assert list(result.groups) == ["striker", "escort", "defender", "picket"]
     shooters, targets = team_of(replay, replay["shot_shooter"]), team_of(replay, replay["shot_target"])
@@ -48,7 +48,7 @@ def test_escorted_strike():
 
 
 def test_free_for_all_every_team_fights_both_others():
-    result = swarm.Simulator(MISSIONS / "free_for_all.yaml").run(record=True)
+    result = swarm_evolve.Simulator(MISSIONS / "free_for_all.yaml").run(record=True)
     replay = result.replay
     shooters, targets = team_of(replay, replay["shot_shooter"]), team_of(replay, replay["shot_target"])
     assert not np.any(shooters == targets)
@@ -61,7 +61,7 @@ def test_free_for_all_every_team_fights_both_others():
 
 
 def test_base_attack_large_comes_in_waves():
-    result = swarm.Simulator(MISSIONS / "base_attack_large.yaml", ["run.duration=70"]).run(record=True)
+    result = swarm_evolve.Simulator(MISSIONS / "base_attack_large.yaml", ["run.duration=70"]).run(record=True)
     replay = result.replay
     blue = replay["team"] == "blue"
     alive_blue = replay["alive"][:, blue].sum(axis=1)
@@ -70,14 +70,14 @@ def test_base_attack_large_comes_in_waves():
     assert replay["t"][entered["wave1"]] == 0.0
     for g, t in (("wave2", 20.0), ("wave3", 40.0), ("wave4", 60.0)):
         assert replay["t"][entered[g]] == pytest.approx(t + 0.1)  # alive in the frame after its entry step
-    assert alive_blue[0] == 50 and sum(e.count for e in swarm.load_mission(
+    assert alive_blue[0] == 50 and sum(e.count for e in swarm_evolve.load_mission(
         MISSIONS / "base_attack_large.yaml").entities if e.team == "red") == 80
     # Every attacker has entered by 65 s; each is now alive or lost, none twice.
     assert result.teams["blue"].losses + result.teams["blue"].survivors == 200
 
 
 def test_waiting_attackers_are_neither_alive_nor_lost():
-    result = swarm.Simulator(MISSIONS / "base_attack_large.yaml", ["run.duration=30"]).run()
+    result = swarm_evolve.Simulator(MISSIONS / "base_attack_large.yaml", ["run.duration=30"]).run()
     blue = result.teams["blue"]
     assert blue.losses + blue.survivors == 100  # waves 1 and 2 have entered, 3 and 4 wait
     assert result.groups["wave3"].losses == 0 and result.groups["wave3"].survivors == 0

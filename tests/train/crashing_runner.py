@@ -7,7 +7,7 @@ started before the test (they do not see the test's environment)."""
 
 import os
 
-from swarm.evaluate import rollout
+from swarm_evolve.evaluate import rollout
 
 FLAG_ENV = "SWARM_TEST_CRASH_FLAG"
 

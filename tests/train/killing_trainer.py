@@ -15,9 +15,9 @@ import os
 import signal
 import sys
 
-from swarm import policy as policy_files
-from swarm.train import TrainConfig, Trainer
-from swarm.train import run_folder
+from swarm_evolve import policy as policy_files
+from swarm_evolve.train import TrainConfig, Trainer
+from swarm_evolve.train import run_folder
 
 _points = 0
 _kill_at = -1

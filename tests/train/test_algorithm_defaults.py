@@ -5,10 +5,10 @@ import json
 
 import pytest
 
-from swarm.cli.evolve import build_parser
-from swarm.optim import OPTIMIZERS
-from swarm.train import TrainConfig, Trainer
-from swarm.train.config import check
+from swarm_evolve.cli.evolve import build_parser
+from swarm_evolve.optim import OPTIMIZERS
+from swarm_evolve.train import TrainConfig, Trainer
+from swarm_evolve.train.config import check
 from tests.train.test_training import MISSION
 
 

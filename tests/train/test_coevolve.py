@@ -12,15 +12,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swarm import policy as policy_files
-from swarm.evaluate import (EvaluationContext, ExplicitMember, Opponent, SeededMember, episode_seeds,
+from swarm_evolve import policy as policy_files
+from swarm_evolve.evaluate import (EvaluationContext, ExplicitMember, Opponent, SeededMember, episode_seeds,
                             population_distribution, population_members, run_jobs, team_noise_seed_sequence)
-from swarm.layout import policy_layout
-from swarm.optim import make_optimizer
-from swarm.sim import Simulator
-from swarm.train import TIMING_COLUMNS, TrainConfig
-from swarm.train.coevolve import CoevolveConfig, Coevolver, pair_jobs
-from swarm.train.opponent_pool import OpponentPool, PoolConfig
+from swarm_evolve.layout import policy_layout
+from swarm_evolve.optim import make_optimizer
+from swarm_evolve.sim import Simulator
+from swarm_evolve.train import TIMING_COLUMNS, TrainConfig
+from swarm_evolve.train.coevolve import CoevolveConfig, Coevolver, pair_jobs
+from swarm_evolve.train.opponent_pool import OpponentPool, PoolConfig
 
 MISSION = str(Path(__file__).parents[1] / "evaluate" / "missions" / "two_policies.yaml")
 TEAMS = ("blue", "red")
@@ -154,7 +154,7 @@ def test_resume_continues_both_teams_bit_for_bit(pool_run, tmp_path):
 
 
 def test_resume_refuses_another_pool_setting(pool_run, tmp_path):
-    from swarm.train import TrainError
+    from swarm_evolve.train import TrainError
 
     out = tmp_path / "run"
     Coevolver(config(out, POOL, iterations=1), progress=False).run()

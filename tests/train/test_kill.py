@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swarm.train import TIMING_COLUMNS, TrainConfig, Trainer
+from swarm_evolve.train import TIMING_COLUMNS, TrainConfig, Trainer
 
 MISSION = str(Path(__file__).parent / "missions" / "train_small.yaml")
 SETTINGS = dict(mission=MISSION, iterations=2, population=4, workers=1, seed=3, test_every=2, test_episodes=2,

@@ -10,9 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from swarm.train import COLUMNS, TrainConfig, Trainer
-from swarm.train.plot import curves_figure, plot_runs, run_label
-from swarm.train.progress import Progress
+from swarm_evolve.train import COLUMNS, TrainConfig, Trainer
+from swarm_evolve.train.plot import curves_figure, plot_runs, run_label
+from swarm_evolve.train.progress import Progress
 
 MISSION = str(Path(__file__).parent / "missions" / "train_small.yaml")
 SETTINGS = dict(mission=MISSION, algo="es", population=6, sigma=0.1, lr=0.05, workers=1, seed=3, test_every=2,
@@ -122,8 +122,8 @@ def test_plot_labels_runs_by_algorithm_and_draws_test_markers(tmp_path):
 
 
 def test_sep_cma_without_pycma_says_how_to_install_it(monkeypatch):
-    from swarm.optim import registry
-    from swarm.train.config import ConfigError, check
+    from swarm_evolve.optim import registry
+    from swarm_evolve.train.config import ConfigError, check
 
     monkeypatch.delitem(registry.OPTIMIZERS, "sep_cma", raising=False)
     with pytest.raises(ConfigError, match="pip install cma"):

@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import swarm
-from swarm import policy as policy_files
-from swarm.train import TIMING_COLUMNS, TrainConfig, Trainer
+import swarm_evolve
+from swarm_evolve import policy as policy_files
+from swarm_evolve.train import TIMING_COLUMNS, TrainConfig, Trainer
 from tests.conftest import MISSIONS
 from tests.train.crashing_runner import FLAG_ENV, crash_once
 
@@ -52,7 +52,7 @@ def test_run_folder_contents(reference_run):
     csv_lines = (out / "metrics.csv").read_text().splitlines()
     assert len(csv_lines) == 5 and csv_lines[0].startswith("iteration,episodes,wall_time,train_median")
     assert json.loads((out / "config.json").read_text())["population"] == 6
-    assert swarm.load_mission(out / "mission.yaml").name == "train_small"
+    assert swarm_evolve.load_mission(out / "mission.yaml").name == "train_small"
     latest = policy_files.load(out / "latest.npz")
     assert latest.layers == (102, 16, 3) and latest.params.dtype == np.float32
     assert all(r["update_norm"] > 0 for r in rows)

@@ -7,13 +7,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swarm.cli import run as run_cli
-from swarm.layout import mission_layout
-from swarm.layout.files import load_member
-from swarm.optim.blockwise import Blockwise
-from swarm.policy import PolicyError
-from swarm.sim import Simulator
-from swarm.train import TIMING_COLUMNS, ConfigError, TrainConfig, Trainer
+from swarm_evolve.cli import run as run_cli
+from swarm_evolve.layout import mission_layout
+from swarm_evolve.layout.files import load_member
+from swarm_evolve.optim.blockwise import Blockwise
+from swarm_evolve.policy import PolicyError
+from swarm_evolve.sim import Simulator
+from swarm_evolve.train import TIMING_COLUMNS, ConfigError, TrainConfig, Trainer
 
 TUNED = Path(__file__).parents[1] / "layout" / "missions" / "tuned.yaml"
 MIXED_BLOCKS = "  blocks:\n  - name: gains\n    algo: gass\n    sigma: 0.2\n    lr: 0.5\n"
@@ -95,7 +95,7 @@ def test_swarm_run_loads_a_member_file_and_refuses_one_of_another_layout(tmp_pat
     vector = load_member(best, layout)
     assert run_cli.main([mission, "--policy", str(best), "--json", "--seed", "3"]) == 0
     shown = json.loads(capsys.readouterr().out)
-    from swarm.cli.run import member_simulator
+    from swarm_evolve.cli.run import member_simulator
 
     member_sim, policies = member_simulator(sim, str(best))
     expected = member_sim.run(seed=3, policies=policies)

@@ -5,8 +5,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from swarm.train import TIMING_COLUMNS, TrainConfig, Trainer
-from swarm.train.loop import TrainError
+from swarm_evolve.train import TIMING_COLUMNS, TrainConfig, Trainer
+from swarm_evolve.train.loop import TrainError
 
 TUNED = str(Path(__file__).parents[1] / "layout" / "missions" / "tuned.yaml")
 

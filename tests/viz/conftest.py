@@ -10,10 +10,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import swarm
-from swarm.viz import make_synthetic_replay
+import swarm_evolve
+from swarm_evolve.viz import make_synthetic_replay
 
-PYTHON_ROOT = Path(swarm.__file__).resolve().parent.parent
+PYTHON_ROOT = Path(swarm_evolve.__file__).resolve().parent.parent
 
 
 @pytest.fixture
@@ -40,13 +40,13 @@ def replay_path(replay, write_replay) -> Path:
 
 @pytest.fixture
 def cli(tmp_path):
-    """cli(*args, path=None) -> CompletedProcess of `python -m swarm.cli.replay args` in a fresh process, so
+    """cli(*args, path=None) -> CompletedProcess of `python -m swarm_evolve.cli.replay args` in a fresh process, so
     the real exit code and stderr (and any traceback) are what a user would see. `path` replaces PATH."""
     def run(*args: str, path: str | None = None) -> subprocess.CompletedProcess:
         env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(PYTHON_ROOT), os.environ.get("PYTHONPATH", "")]))
         if path is not None:
             env["PATH"] = path
-        return subprocess.run([sys.executable, "-m", "swarm.cli.replay", *map(str, args)], env=env, cwd=tmp_path,
+        return subprocess.run([sys.executable, "-m", "swarm_evolve.cli.replay", *map(str, args)], env=env, cwd=tmp_path,
                               capture_output=True, text=True, timeout=120)
 
     return run

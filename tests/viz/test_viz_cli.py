@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from swarm.cli.replay import main
-from swarm.viz import render
-from swarm.viz.render import parse_size
+from swarm_evolve.cli.replay import main
+from swarm_evolve.viz import render
+from swarm_evolve.viz.render import parse_size
 
 
 def assert_user_error(result, *fragments):

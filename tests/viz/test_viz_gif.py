@@ -1,4 +1,4 @@
-"""GIF output through swarm.viz.render: frame count, size, timing, and that frames show the replay."""
+"""GIF output through swarm_evolve.viz.render: frame count, size, timing, and that frames show the replay."""
 
 from __future__ import annotations
 
@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 from PIL import Image, ImageSequence
 
-from swarm.viz import RenderError, ReplayError, render, validate_replay
-from swarm.viz import scene as style
-from swarm.viz.scene import make_layout
+from swarm_evolve.viz import RenderError, ReplayError, render, validate_replay
+from swarm_evolve.viz import scene as style
+from swarm_evolve.viz.scene import make_layout
 
 SIZE = (320, 240)
 
@@ -150,8 +150,8 @@ def _segment_pixels(frame: np.ndarray, a, b, colour, lo=0.25, hi=0.75) -> float:
 
 
 def test_a_kill_line_joins_the_shooter_to_the_victim_in_the_shooters_colour_for_a_second(gif, replay):
-    from swarm.viz.raster import FrameRenderer
-    from swarm.viz.scene import build_scene
+    from swarm_evolve.viz.raster import FrameRenderer
+    from swarm_evolve.viz.scene import build_scene
 
     scene = build_scene(validate_replay(replay))
     renderer = FrameRenderer(scene, *SIZE)
@@ -170,8 +170,8 @@ def test_a_kill_line_joins_the_shooter_to_the_victim_in_the_shooters_colour_for_
 
 
 def test_a_kill_cross_is_in_the_victims_team_colour(gif, replay):
-    from swarm.viz.raster import FrameRenderer
-    from swarm.viz.scene import build_scene
+    from swarm_evolve.viz.raster import FrameRenderer
+    from swarm_evolve.viz.scene import build_scene
 
     scene = build_scene(validate_replay(replay))
     renderer = FrameRenderer(scene, *SIZE)

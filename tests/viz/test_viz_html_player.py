@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 from browser import Browser, player_state, screenshot
-from swarm.viz import render
-from swarm.viz.scene import make_layout
+from swarm_evolve.viz import render
+from swarm_evolve.viz.scene import make_layout
 
 SIZE = (640, 480)
 

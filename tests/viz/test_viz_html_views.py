@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from browser import Browser, player_state, screenshot
-from swarm.viz import make_synthetic_replay, render, validate_replay
-from swarm.viz.scene import build_scene, fit_view, make_layout
+from swarm_evolve.viz import make_synthetic_replay, render, validate_replay
+from swarm_evolve.viz.scene import build_scene, fit_view, make_layout
 
 SIZE = (640, 480)
 FULL_RADIUS = max(2, round(make_layout(*SIZE).font_px * 0.35))
@@ -34,7 +34,7 @@ def swarm_replay(n: int = 300) -> dict:
 
 @pytest.fixture
 def swarm_page(tmp_path):
-    return render(swarm_replay(), tmp_path / "swarm.html", size=SIZE)
+    return render(swarm_replay(), tmp_path / "swarm_evolve.html", size=SIZE)
 
 
 def test_a_kill_line_shows_from_the_kills_frame_for_a_second(page, replay, tmp_path):

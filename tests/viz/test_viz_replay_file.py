@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from swarm.viz import ReplayError, load_replay, make_synthetic_replay, validate_replay
-from swarm.viz.replay import SCHEMA
+from swarm_evolve.viz import ReplayError, load_replay, make_synthetic_replay, validate_replay
+from swarm_evolve.viz.replay import SCHEMA
 
 
 def test_synthetic_replay_round_trips_through_a_file(replay, replay_path):

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from swarm.viz import ReplayError, validate_replay
-from swarm.viz.scene import altitude_colours, build_scene, fit_view, frame_rows, make_layout, nice_ticks
+from swarm_evolve.viz import ReplayError, validate_replay
+from swarm_evolve.viz.scene import altitude_colours, build_scene, fit_view, frame_rows, make_layout, nice_ticks
 
 
 @pytest.mark.parametrize("T, every, expected", [(50, 1, 50), (50, 3, 17), (50, 50, 1), (50, 80, 1), (1, 1, 1)])
@@ -97,7 +97,7 @@ def test_nice_ticks_are_round_and_inside():
 
 
 def test_the_running_score_counts_kills_and_base_hits_per_team(replay):
-    from swarm.viz.scene import build_scene
+    from swarm_evolve.viz.scene import build_scene
 
     replay = dict(replay)
     replay["base_hit_t"] = np.array([replay["t"][10]])

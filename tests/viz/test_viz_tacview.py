@@ -9,8 +9,8 @@ import numpy as np
 import pytest
 
 from acmi_reader import read_acmi, read_text
-from swarm.viz import render
-from swarm.viz.tacview import DEFAULT_ORIGIN, EARTH_RADIUS
+from swarm_evolve.viz import render
+from swarm_evolve.viz.tacview import DEFAULT_ORIGIN, EARTH_RADIUS
 
 ORIGIN = (48.5, 7.25)
 

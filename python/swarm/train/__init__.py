@@ -1,6 +1,0 @@
-"""Training a mission's policy: `Trainer(TrainConfig(...)).run()`, which `swarm-evolve` wraps."""
-
-from swarm.train.config import ConfigError, TrainConfig
-from swarm.train.loop import COLUMNS, TIMING_COLUMNS, Trainer, TrainError
-
-__all__ = ["COLUMNS", "ConfigError", "TIMING_COLUMNS", "TrainConfig", "TrainError", "Trainer"]

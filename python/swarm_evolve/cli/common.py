@@ -1,0 +1,41 @@
+"""What every CLI shares: user errors become one line on stderr and exit code 2, never a traceback."""
+
+from __future__ import annotations
+
+import os
+import sys
+from collections.abc import Callable
+
+USAGE_ERROR = 2
+
+
+def add_version(parser) -> None:
+    """`--version` prints the command, the package version and the distribution that installed it."""
+    from swarm_evolve import __version__
+
+    parser.add_argument("--version", action="version",
+                        version=f"{parser.prog} {__version__} (distribution {DISTRIBUTION}, import package swarm)")
+
+
+DISTRIBUTION = "swarm-evolve"  # the name pip knows; the import name is `swarm` (README: Installing)
+
+
+class UserError(Exception):
+    """A problem with the command's input that the user can fix."""
+
+
+def guarded(body: Callable[[], int]) -> int:
+    from swarm_evolve.errors import MissionError
+
+    try:
+        return body()
+    except (MissionError, UserError) as error:
+        print(f"error: {error}", file=sys.stderr)
+        return USAGE_ERROR
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        # The reader (e.g. `| head`) went away; say nothing more and exit quietly.
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0

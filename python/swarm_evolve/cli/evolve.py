@@ -1,0 +1,264 @@
+"""`swarm-evolve`: train a mission's policy with ES, CEM or GASS; `swarm-evolve plot` draws the curves."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from swarm_evolve.cli.common import UserError, add_version, guarded
+
+_KEYS = ("algo", "iterations", "population", "sigma", "lr", "workers", "out", "seed", "episodes_per_sample",
+         "test_every", "test_episodes", "policy", "team", "init", "backend", "address", "deadline")
+
+
+def _defaults(key: str) -> str:
+    from swarm_evolve.optim import OPTIMIZERS
+
+    return ", ".join(f"{name} {cls.DEFAULTS[key]:g}" for name, cls in OPTIMIZERS.items())
+
+
+def _algorithm_options() -> str:
+    """Every algorithm's keyword options with their defaults, for --help's epilog."""
+    import inspect
+
+    from swarm_evolve.optim import OPTIMIZERS
+    from swarm_evolve.optim.base import option_names
+
+    lines = ["algorithm options (--option KEY=VALUE) and their defaults:"]
+    for name, cls in OPTIMIZERS.items():
+        params = inspect.signature(cls.__init__).parameters
+        shown = [f"{k}={params[k].default!r}" for k in option_names(cls)
+                 if k not in ("population", "sigma", "lr") and params[k].default is not inspect.Parameter.empty]
+        lines.append(f"  {name}: {', '.join(shown) or 'none'}")
+    return "\n".join(lines)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    # One usage for both spellings: `swarm-evolve train MISSION` and the default `swarm-evolve MISSION`.
+    prog = "swarm-evolve [train]"
+    parser = argparse.ArgumentParser(
+        prog=prog, description="Train a mission's policy (plot curves with: swarm-evolve plot RUN... --out F)",
+        epilog=_algorithm_options(), formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("mission", nargs="?", help="mission file (.xml or .yaml), or a packaged mission's name")
+    parser.add_argument("--config", help="YAML file with the same keys as these options (options override it)")
+    parser.add_argument("--algo", choices=["es", "cem", "gass", "sep_cma"], help="optimizer (default es)")
+    parser.add_argument("--iterations", type=int, help="total iterations, also when resuming (default 100)")
+    parser.add_argument("--population", type=int, help="samples per iteration N (default 300)")
+    parser.add_argument("--sigma", type=float,
+                        help=f"sampling standard deviation, initial for cem and gass (default: {_defaults('sigma')})")
+    parser.add_argument("--lr", type=float, help=f"es: Adam step; cem: smoothing s in (0, 1]; gass: natural-gradient "
+                                                 f"step; sep_cma: mean rate (default: {_defaults('lr')})")
+    parser.add_argument("--workers", type=int, help="worker processes, or Ray actors (default: the machine's cores)")
+    parser.add_argument("--backend", choices=["local", "ray"], help="who runs the episodes: processes of this "
+                                                                    "machine (local, the default) or Ray")
+    parser.add_argument("--address", help="ray: a running cluster, auto or HOST:PORT (default: start a local "
+                                           "Ray instance)")
+    parser.add_argument("--deadline", type=float, metavar="SECONDS",
+                        help="ray: an iteration goes on without the episodes not done after SECONDS "
+                             "(at most half of them; the skipped fraction is logged)")
+    parser.add_argument("--out", help="run folder, e.g. runs/NAME")
+    parser.add_argument("--seed", type=int, help="run seed (default 0)")
+    parser.add_argument("--episodes-per-sample", dest="episodes_per_sample", type=int, help="episodes per sample m")
+    parser.add_argument("--test-every", dest="test_every", type=int, help="test the mean every K iterations (0: never)")
+    parser.add_argument("--test-episodes", dest="test_episodes", type=int, help="episodes per test (default 10)")
+    parser.add_argument("--policy", help="policy block to train (default: the mission's only one; a mission with an "
+                                         "optimize section declares its own member)")
+    parser.add_argument("--team", help="team whose score is the fitness (default: the one running the policy)")
+    parser.add_argument("--init", metavar="POLICY.npz", help="start from this policy file (e.g. a best.npz)")
+    parser.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
+                        help="algorithm option, e.g. --option elite_frac=0.1 (repeatable)")
+    coevolve = parser.add_argument_group("co-evolution", "train both teams' policies at once (paper Sec. IV-B)")
+    coevolve.add_argument("--coevolve", action="store_true", default=None,
+                          help="each team's policy has its own optimizer; sample i of one team plays sample i "
+                               "of the other; the run folder gets one subfolder per team")
+    coevolve.add_argument("--pool-prob", dest="pool_prob", type=float,
+                          help="probability p that a sample plays a past opponent from the pool (default 0: none)")
+    coevolve.add_argument("--pool-every", dest="pool_every", type=int,
+                          help="a snapshot of each team's mean joins its pool every K iterations (default 5)")
+    coevolve.add_argument("--pool-size", dest="pool_size", type=int, help="snapshots kept per team (default 10)")
+    coevolve.add_argument("--pool-sampling", dest="pool_sampling", choices=["uniform", "recent"],
+                          help="which snapshot a pool game plays: uniform, or recent-weighted (default uniform)")
+    parser.add_argument("--resume", action="store_true",
+                        help="continue the run in --out with its settings; only --iterations, --workers and "
+                             "--test-every may be given to change")
+    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--tensorboard", action="store_true",
+                        help="also log every metrics column for TensorBoard in OUT/tensorboard "
+                             "(needs the tensorboard extra: pip install 'swarm-evolve[tensorboard]')")
+    add_version(parser)
+    parser.add_argument("-O", dest="overrides", action="append", default=[], metavar="KEY.PATH=VALUE",
+                        help="override a mission value (repeatable)")
+    return parser
+
+
+def _options(items: list[str]) -> dict:
+    import yaml
+
+    from swarm_evolve.mission.yaml_text import load_value
+
+    out = {}
+    for item in items:
+        key, sep, value = item.partition("=")
+        if not sep or not key:
+            raise UserError(f"--option {item}: expected KEY=VALUE")
+        try:
+            out[key.strip()] = load_value(value)
+        except yaml.YAMLError as error:
+            problem = getattr(error, "problem", None) or "not a YAML value"
+            raise UserError(f"--option {item}: {problem}; expected KEY=VALUE with a number, a word or a [list]") from None
+    return out
+
+
+_COEVOLVE_KEYS = ("coevolve", "pool_prob", "pool_every", "pool_size", "pool_sampling")
+
+
+def _coevolve(config, pool_values: dict, args) -> int:
+    from swarm_evolve.train.coevolve import CoevolveConfig, Coevolver
+    from swarm_evolve.train.opponent_pool import PoolConfig
+
+    pool = PoolConfig(**{key[len("pool_"):]: value for key, value in pool_values.items()})
+    rows = Coevolver(CoevolveConfig(config, pool), resume=args.resume, progress=not args.quiet).run()
+    if not any(rows.values()):
+        print(f"{config.out} already has {config.iterations} iterations; nothing to do")
+        return 0
+    medians = ", ".join(f"{team} {team_rows[-1]['train_median']:.4g}" for team, team_rows in rows.items())
+    last = next(iter(rows.values()))[-1]["iteration"]
+    print(f"iteration {last}: train medians {medians}; run folder {config.out}")
+    return 0
+
+
+def _stop_on_sigterm() -> None:
+    """SIGTERM ends a run like Ctrl-C: the pool's `with` block shuts the workers down and frees the shared
+    memory, instead of the process vanishing and leaving both to the resource tracker."""
+    import signal
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, interrupt)
+
+
+def train_main(argv: list[str]) -> int:
+    args = build_parser().parse_args(argv)
+
+    def body() -> int:
+        from swarm_evolve.evaluate import EvaluatorError
+        from swarm_evolve.policy import PolicyError
+        from swarm_evolve.train import ConfigError, TrainError, Trainer
+        from swarm_evolve.train.config import from_mapping, read_yaml, resume_values
+        from swarm_evolve.train.run_folder import RunFolderError
+
+        _stop_on_sigterm()
+        try:
+            values = read_yaml(args.config) if args.config else {}
+        except ConfigError as error:
+            raise UserError(str(error)) from None
+        if args.mission:
+            from swarm_evolve.mission.catalog import resolve_mission
+
+            values["mission"] = resolve_mission(args.mission)
+        for key in _KEYS:
+            if getattr(args, key) is not None:
+                values[key] = getattr(args, key)
+        if args.overrides:
+            values["overrides"] = list(values.get("overrides") or []) + args.overrides
+        if args.option:
+            values["options"] = {**(values.get("options") or {}), **_options(args.option)}
+        for key in _COEVOLVE_KEYS:
+            if getattr(args, key) is not None:
+                values[key] = getattr(args, key)
+        coevolve = {key: values.pop(key) for key in _COEVOLVE_KEYS if key in values}
+        try:
+            if args.resume and values.get("out"):
+                values = resume_values(values, values["out"])
+                # A co-evolution run's config.json holds its pool settings too; those given now win.
+                coevolve = {**{key: values.pop(key) for key in _COEVOLVE_KEYS if key in values}, **coevolve}
+            config = from_mapping(values, args.config or "swarm-evolve")
+            if coevolve.pop("coevolve", False):
+                return _coevolve(config, coevolve, args)
+            if coevolve:
+                raise UserError(f"{', '.join(sorted(coevolve))}: the opponent pool is part of --coevolve")
+            trainer = Trainer(config, resume=args.resume, progress=not args.quiet, tensorboard=args.tensorboard)
+            rows = trainer.run()
+        except (ConfigError, TrainError, PolicyError, RunFolderError, EvaluatorError) as error:
+            raise UserError(str(error)) from None
+        last = rows[-1] if rows else None
+        if last:
+            print(f"iteration {last['iteration']}: train median {last['train_median']:.4g}; run folder {config.out}")
+        else:
+            print(f"{config.out} already has {config.iterations} iterations; nothing to do")
+        return 0
+
+    return guarded(body)
+
+
+def plot_parser(prog: str = "swarm-evolve plot") -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog=prog, description="Draw learning curves (paper Fig. 4; both teams of "
+                                     "co-evolution runs, as in Fig. 6).")
+    parser.add_argument("runs", nargs="+", help="run folders")
+    parser.add_argument("--out", required=True, help="image file, e.g. curves.png")
+    parser.add_argument("--label", action="append",
+                        help="legend label per run (default: its algorithm and settings, from config.json)")
+    parser.add_argument("--x", choices=["episodes", "iteration"], default="episodes",
+                        help="x axis (default episodes, so runs of different populations compare at equal cost)")
+    return parser
+
+
+def plot_main(argv: list[str]) -> int:
+    args = plot_parser().parse_args(argv)
+
+    def body() -> int:
+        from swarm_evolve.train.plot import PlotError
+        from swarm_evolve.train.run_folder import RunFolderError
+
+        if args.label and len(args.label) != len(args.runs):
+            raise UserError(f"{len(args.label)} --label for {len(args.runs)} runs")
+        try:
+            print(_plot(args.runs, args.out, args.label, args.x))
+        except (PlotError, RunFolderError) as error:
+            raise UserError(str(error)) from None
+        return 0
+
+    return guarded(body)
+
+
+def _plot(runs: list[str], out: str, labels: list[str] | None, x: str):
+    """Co-evolution run folders get the two-team figure (paper Fig. 6); others the learning curves."""
+    from swarm_evolve.train.coevolve import is_coevolution
+    from swarm_evolve.train.coevolve_plot import check_same_kind, plot_coevolution
+    from swarm_evolve.train.plot import plot_runs
+
+    coevolution = [is_coevolution(run) for run in runs]
+    check_same_kind(runs, coevolution)
+    if all(coevolution):
+        return plot_coevolution(runs, out, labels)
+    return plot_runs(runs, out, labels, x=x)
+
+
+COMMANDS = {"train": train_main, "plot": plot_main}
+
+
+def command_parser() -> argparse.ArgumentParser:
+    """The top level: `train` (the default, so `swarm-evolve MISSION ...` trains) and `plot`."""
+    parser = argparse.ArgumentParser(prog="swarm-evolve", description="Train a mission's policy, or plot runs.",
+                                     usage="swarm-evolve [train] MISSION [options] | swarm-evolve plot RUN... --out F")
+    add_version(parser)
+    commands = parser.add_subparsers(dest="command", metavar="{train,plot}")
+    commands.add_parser("train", add_help=False, parents=[build_parser()],
+                        help="train a policy (the default command): swarm-evolve train --help")
+    commands.add_parser("plot", add_help=False, parents=[plot_parser()],
+                        help="draw learning curves of run folders: swarm-evolve plot --help")
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv and argv[0] in COMMANDS:
+        return COMMANDS[argv[0]](argv[1:])
+    if not argv or argv[0] in ("-h", "--help", "--version"):
+        command_parser().parse_args(argv or ["--help"])
+    return train_main(argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,71 @@
+"""swarm-replay: draw a replay file as a GIF, an MP4 or a self-contained HTML player, or export it to Tacview.
+
+Exit codes: 0 written; 2 for anything the user can fix (bad arguments, missing or damaged replay,
+unsupported extension, ffmpeg missing for MP4, output not writable), with a one-line message on stderr.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from swarm_evolve.cli.common import add_version
+from swarm_evolve.viz.errors import RenderError, ReplayError
+from swarm_evolve.viz.render import DEFAULT_SIZE, SUPPORTED, render
+
+PROG = "swarm-replay"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog=PROG,
+        description="Draw a swarm replay (.npz) as a GIF, an MP4 (needs ffmpeg) or an HTML player, or write it "
+                    "as a Tacview recording (.acmi, or zipped as .zip.acmi).",
+        epilog="GIF, HTML and ACMI need no ffmpeg. See docs/replay.md for the replay format and the Tacview export.",
+    )
+    parser.add_argument("replay", help="replay file (.npz) written by the engine")
+    parser.add_argument("--out", required=True,
+                        help=f"output file; its extension picks the format: {', '.join(SUPPORTED)}")
+    parser.add_argument("--fps", type=_positive(float), default=None,
+                        help="output frames per second (default: real time, at most 50)")
+    parser.add_argument("--every", type=_positive(int), default=1, metavar="K",
+                        help="draw every K-th recorded step (frame stride; default 1)")
+    parser.add_argument("--size", default=f"{DEFAULT_SIZE[0]}x{DEFAULT_SIZE[1]}", metavar="WxH",
+                        help="frame size in pixels (default %(default)s)")
+    parser.add_argument("--origin", metavar="LAT,LON", default=None,
+                        help="Tacview only: latitude and longitude (degrees) of the replay's x = y = 0 "
+                             "(default: open sea at 36,-125)")
+    add_version(parser)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        out = render(args.replay, args.out, fps=args.fps, every=args.every, size=args.size, origin=args.origin)
+    except (ReplayError, RenderError) as exc:
+        print(f"{PROG}: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # e.g. the output folder is not writable
+        print(f"{PROG}: error: cannot write '{args.out}': {exc.strerror or exc}", file=sys.stderr)
+        return 2
+    print(f"{PROG}: wrote {out}")
+    return 0
+
+
+def _positive(kind):
+    """An argparse type that accepts only numbers > 0, so a bad value is a usage error (exit code 2)."""
+    def parse(text: str):
+        try:
+            value = kind(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected a {kind.__name__}, got '{text}'") from None
+        if not value > 0:
+            raise argparse.ArgumentTypeError(f"must be > 0, got '{text}'")
+        return value
+
+    return parse
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,201 @@
+"""`ParallelEnv`: a mission as a PettingZoo Parallel environment. Python chooses the actions, the engine
+flies them: each controlled agent's action goes through the `external` autonomy, which maps it exactly as
+`neural` maps its network's outputs, then through the same safety logic, controllers and physics."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from gymnasium import spaces
+from pettingzoo.utils.env import ParallelEnv as _PettingZooParallelEnv
+
+import swarm_evolve
+from swarm_evolve.env import mission as env_mission
+from swarm_evolve.env import rewards
+from swarm_evolve.env.events import DEATHS, StepEvents
+from swarm_evolve.env.frames import FrameRecorder
+from swarm_evolve.mission import MissionSpec
+
+ACTION_SIZE = 3  # the policy's outputs: the `external` autonomy's policy_outputs input
+
+
+class ParallelEnv(_PettingZooParallelEnv):
+    """Every agent of the `controlled` teams is a PettingZoo agent, named `<team>_<k>` (k counts that team's
+    agents in engine order). Agents of other teams keep their mission autonomy; `policies` gives networks
+    for their neural entities ({team or policy name: Policy | vector | policy file}), as `swarm-run --policy`.
+
+    reward="team" gives each agent its team's change in J per step; reward="agent" credits kills and base
+    hits to the agent that made them and keeps the distance term per agent (see swarm_evolve.env.rewards).
+    Actions are the 3 policy outputs, clipped to [-1, 1]. render_mode="rgb_array" records the episode and
+    draws its latest frame with the replay viewer's renderer.
+    """
+
+    metadata = {"name": "swarm_v0", "render_modes": ["rgb_array"], "is_parallelizable": True}
+
+    def __init__(self, mission: MissionSpec | str | Path, controlled=("blue",), reward: str = "team",
+                 policies: dict | None = None, overrides=None, render_mode: str | None = None,
+                 render_size: tuple[int, int] = (640, 480)):
+        spec = env_mission.load(mission, overrides)
+        self.controlled = env_mission.check_teams(spec, controlled)
+        if render_mode not in (None, *self.metadata["render_modes"]):
+            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        self.render_mode = render_mode
+        self.simulator = swarm_evolve.Simulator(env_mission.with_external(spec, self.controlled))
+        model = self.simulator.model
+        self._reward = rewards.make(reward, spec, model)
+        self._policies = self._opponent_policies(policies)
+
+        team_names = list(model.team_names)
+        team_of_row = np.asarray(model.agent_team)
+        controlled_index = [team_names.index(t) for t in self.controlled]
+        self._rows = np.flatnonzero(np.isin(team_of_row, controlled_index))
+        counter = dict.fromkeys(self.controlled, 0)
+        names = []
+        for row in self._rows:
+            team = team_names[team_of_row[row]]
+            names.append(f"{team}_{counter[team]}")
+            counter[team] += 1
+        self.possible_agents = names
+        self._row = dict(zip(names, self._rows.tolist()))
+        self._team = {name: team_names[team_of_row[row]] for name, row in self._row.items()}
+        self._team_names = team_names
+        self.agents: list[str] = []
+        self._live_rows = self._rows[:0]  # the engine rows of self.agents, in the same order
+
+        obs_space = spaces.Box(-np.inf, np.inf, (model.obs_size,), np.float32)
+        self.observation_spaces = {name: obs_space for name in names}
+        self.action_spaces = {name: spaces.Box(-1.0, 1.0, (ACTION_SIZE,), np.float32) for name in names}
+
+        self._max_steps = model.max_steps
+        self._seeds = np.random.default_rng(spec.run.seed)  # episode seeds for reset() without a seed
+        self._frames = FrameRecorder(spec, model, render_size) if render_mode == "rgb_array" else None
+        self.episode = None  # the swarm_evolve.Episode being stepped, once reset
+
+    def _opponent_policies(self, policies: dict | None) -> dict:
+        for key in policies or {}:
+            if key in self.controlled:
+                raise ValueError(f"team '{key}' is controlled by the env's actions; `policies` is for the other "
+                                 f"teams' neural entities")
+        return self.simulator.resolve_policies(policies)
+
+    def observation_space(self, agent: str) -> spaces.Box:
+        return self.observation_spaces[self._check_name(agent)]
+
+    def action_space(self, agent: str) -> spaces.Box:
+        return self.action_spaces[self._check_name(agent)]
+
+    def _check_name(self, agent: str) -> str:
+        if agent not in self._row:
+            raise KeyError(f"no agent '{agent}'; expected one of {', '.join(self.possible_agents)}")
+        return agent
+
+    def reset(self, seed: int | None = None, options: dict | None = None):
+        """Starts an episode from `seed`. Without one, the seed is drawn from a sequence seeded by the last
+        seed given (by the mission's run.seed before any), so a run of resets is reproducible. No options
+        are used; any are accepted, as the API requires."""
+        if seed is not None:
+            self._seeds = np.random.default_rng(seed)
+        else:
+            seed = int(self._seeds.integers(2**63))
+        self.episode = self.simulator.episode(seed, self._policies)
+        self._reward.reset()
+        self.agents, self._live_rows = list(self.possible_agents), self._rows
+        obs = self.episode.observe()
+        if self._frames is not None:
+            self._frames.reset(self.episode)
+        none = np.zeros(self.simulator.n_agents, dtype=bool)
+        return (self._observations(obs, self.agents, self._rows),
+                self._infos(StepEvents.count([], len(none), none), self.episode.result().teams, self.agents,
+                            self._rows))
+
+    def step(self, actions: dict):
+        episode = self.episode
+        if episode is None or not self.agents:
+            raise ValueError("the episode has ended (or was never started); call reset()")
+        live, rows = self.agents, self._live_rows
+        episode.action[rows] = self._action_array(actions, live)
+
+        alive_before = episode.alive.copy()
+        episode.advance()
+        events = episode.events  # this step's; the next observe() clears them
+        alive = episode.alive
+        step_events = StepEvents.count(events, self.simulator.n_agents, alive_before & ~alive)
+        stats = episode.result().teams  # the metric's J now
+        scores = np.array([stats[name].score for name in self._team_names])
+        reward = self._reward.step(scores, episode.pos, alive, step_events)
+        if self._frames is not None:
+            self._frames.record(episode, events)
+
+        obs = episode.observe()  # of the state this step ended in, even when the episode has ended
+        truncated_all = episode.done and episode.steps >= self._max_steps
+        ended_all = episode.done and not truncated_all
+        dead = ~alive[rows]
+        finished = dead | ended_all | truncated_all
+        terminations = dict(zip(live, (dead | ended_all).tolist()))
+        truncations = dict(zip(live, (~dead & truncated_all).tolist()))
+        if finished.any():
+            self.agents = [name for name, gone in zip(live, finished.tolist()) if not gone]
+            self._live_rows = rows[~finished]
+        return (self._observations(obs, live, rows), dict(zip(live, reward[rows].tolist())), terminations,
+                truncations, self._infos(step_events, stats, live, rows))
+
+    def _action_array(self, actions: dict, live: list[str]) -> np.ndarray:
+        if not isinstance(actions, dict):
+            raise TypeError(f"actions must be a dict {{agent: array of {ACTION_SIZE}}}, got {type(actions).__name__}")
+        if actions.keys() != set(live):
+            self._refuse_agents(actions, live)
+        try:
+            array = np.array([actions[name] for name in live], dtype=np.float64)
+        except (ValueError, TypeError):
+            array = None
+        if array is None or array.shape != (len(live), ACTION_SIZE):
+            shapes = {name: np.shape(actions[name]) for name in live if np.shape(actions[name]) != (ACTION_SIZE,)}
+            raise ValueError(f"each action must be {ACTION_SIZE} numbers (shape ({ACTION_SIZE},)); got "
+                             + ", ".join(f"{n}: {s}" for n, s in list(shapes.items())[:3]))
+        if not np.isfinite(array).all():
+            bad = [live[i] for i in np.flatnonzero(~np.isfinite(array).all(axis=1))[:3]]
+            raise ValueError(f"actions must be finite; {', '.join(bad)} got NaN or inf")
+        return np.clip(array, -1.0, 1.0)
+
+    def _refuse_agents(self, actions: dict, live: list[str]):
+        missing = [n for n in live if n not in actions]
+        extra = [n for n in actions if n not in live]
+        problems = []
+        if missing:
+            problems.append(f"no action for {', '.join(map(str, missing))}")
+        finished = [n for n in extra if n in self._row]
+        unknown = [str(n) for n in extra if n not in self._row]
+        if finished:
+            problems.append(f"{', '.join(finished)} finished earlier in this episode")
+        if unknown:
+            problems.append(f"no agent named {', '.join(unknown)}")
+        raise ValueError(f"actions must hold one action per live agent ({len(live)}): {'; '.join(problems)}")
+
+    @staticmethod
+    def _observations(obs: np.ndarray, names: list[str], rows: np.ndarray) -> dict:
+        return dict(zip(names, obs[rows]))  # one copy; each agent's observation is a row of it
+
+    def _infos(self, events: StepEvents, stats: dict, names: list[str], rows: np.ndarray) -> dict:
+        """Per agent: this step's shots, hits (shots whose hit roll succeeded), kills and base hits, why it
+        died ("" while alive), and its team's statistics so far (a swarm_evolve.sim.TeamResult)."""
+        columns = zip(events.shots[rows].tolist(), events.hits[rows].tolist(), events.kills[rows].tolist(),
+                      events.base_hits[rows].tolist(), events.death[rows].tolist())
+        return {name: {"shots": shots, "hits": hits, "kills": kills, "base_hits": base_hits,
+                       "death": DEATHS[death], "team": stats[self._team[name]]}
+                for name, (shots, hits, kills, base_hits, death) in zip(names, columns)}
+
+    def render(self) -> np.ndarray:
+        if self._frames is None:
+            raise ValueError("render() draws frames only with render_mode='rgb_array'; make the env with it")
+        if self.episode is None:
+            raise ValueError("nothing to render before reset()")
+        return self._frames.frame()
+
+    def close(self) -> None:
+        self.episode = None
+        self.agents, self._live_rows = [], self._rows[:0]
+
+    def agent_row(self, agent: str) -> int:
+        """The engine row of an agent: its index into the episode's state views (env.episode.pos, ...)."""
+        return self._row[self._check_name(agent)]

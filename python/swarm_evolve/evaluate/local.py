@@ -1,0 +1,119 @@
+"""`LocalPool`: the evaluator protocol on a process pool of this machine.
+
+Workers (spawned, so nothing of the parent's state leaks in) compile the mission once. Per call the
+sides' distributions are written once into shared memory; a job then carries only its seeds and, for a
+seeded member, (noise seed, sign). Jobs travel in chunks so a worker's rollout batches several episodes.
+A worker that dies takes its pool with it (concurrent.futures reports BrokenProcessPool): the pool is
+rebuilt and the unfinished chunks run again, so a lost episode never fails an iteration.
+"""
+
+from __future__ import annotations
+
+import math
+import multiprocessing
+from collections.abc import Mapping, Sequence
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+from multiprocessing import shared_memory
+
+import numpy as np
+
+from swarm_evolve.evaluate import worker
+from swarm_evolve.evaluate.context import check_jobs, rollout
+from swarm_evolve.evaluate.jobs import Distribution, EpisodeJob, SampleResult
+from swarm_evolve.layout import Layout
+
+MAX_CHUNK = 16  # jobs per task: enough for a batched rollout, small enough to balance the workers
+
+
+class LocalPool:
+    """Evaluates jobs on `workers` processes. `sides` maps each side's name to its layout.
+
+    `runner(sim, members, seeds) -> list[EpisodeResult]` runs a worker's batch of episodes; the default is
+    `Simulator.rollout`. It must be a picklable module-level function.
+    """
+
+    def __init__(self, sides: Mapping[str, Layout], workers: int, runner=None, max_retries: int = 3):
+        if workers < 1:
+            raise ValueError(f"workers must be at least 1, got {workers}")
+        self.sides = dict(sides)
+        self.workers = workers
+        self.max_retries = max_retries
+        self._runner = runner or rollout
+        self._version = 0
+        self._shm = shared_memory.SharedMemory(create=True, size=8 * worker.board_size(self.sides))
+        self._board = np.ndarray((worker.board_size(self.sides),), dtype=np.float64, buffer=self._shm.buf)
+        self._board[:] = 0.0
+        self._executor = None
+        self.restarts = 0
+
+    # -- lifecycle -----------------------------------------------------------------------------------
+    def _start(self) -> ProcessPoolExecutor:
+        if self._executor is None:
+            context = multiprocessing.get_context("spawn")
+            self._executor = ProcessPoolExecutor(self.workers, mp_context=context, initializer=worker.init,
+                                                 initargs=(self.sides, self._shm.name, self._runner))
+        return self._executor
+
+    def close(self) -> None:
+        if self._executor is not None:
+            self._executor.shutdown(wait=True, cancel_futures=True)
+            self._executor = None
+        if self._shm is not None:
+            del self._board
+            self._shm.close()
+            self._shm.unlink()
+            self._shm = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    # -- evaluation ----------------------------------------------------------------------------------
+    def evaluate(self, jobs: Sequence[EpisodeJob],
+                 distributions: Mapping[str, Distribution] | None = None) -> list[SampleResult]:
+        """Runs every job; results in job order."""
+        jobs = list(jobs)
+        distributions = dict(distributions or {})
+        check_jobs(self.sides, jobs, distributions)
+        for side, d in distributions.items():
+            if side not in self.sides or np.shape(d.centre) != (self.sides[side].size,):
+                raise ValueError(f"a distribution for side '{side}' of shape {np.shape(d.centre)} fits no side "
+                                 f"of this pool ({', '.join(f'{s}: {l.size}' for s, l in self.sides.items())})")
+        if distributions:
+            self._version += 1
+            worker.write_board(self._board, self.sides, self._version, distributions)
+        size = max(1, min(MAX_CHUNK, math.ceil(len(jobs) / (4 * self.workers))))
+        chunks = [jobs[i : i + size] for i in range(0, len(jobs), size)]
+        return [result for chunk in self._run(chunks) for result in chunk]
+
+    def _run(self, chunks: list[list[EpisodeJob]]) -> list[list[SampleResult]]:
+        done_chunks: dict[int, list[SampleResult]] = {}
+        attempts = dict.fromkeys(range(len(chunks)), 0)
+        pending = list(range(len(chunks)))
+        while pending:
+            executor = self._start()
+            futures = {executor.submit(worker.run_chunk, self._version, chunks[c]): c for c in pending}
+            pending = []
+            broken = False
+            while futures:
+                finished, _ = wait(futures, return_when=FIRST_COMPLETED)
+                for future in finished:
+                    c = futures.pop(future)
+                    try:
+                        done_chunks[c] = future.result()
+                    except BrokenProcessPool:
+                        broken = True
+                        attempts[c] += 1
+                        if attempts[c] > self.max_retries:
+                            first = chunks[c][0].index
+                            raise RuntimeError(f"the jobs from sample {first} lost their worker {attempts[c]} "
+                                               f"times; giving up") from None
+                        pending.append(c)
+            if broken:
+                self._executor.shutdown(wait=True, cancel_futures=True)
+                self._executor = None
+                self.restarts += 1
+        return [done_chunks[c] for c in range(len(chunks))]

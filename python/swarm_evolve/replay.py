@@ -1,0 +1,64 @@
+"""Replays: the trajectory and events of one episode, saved as `.npz` (format in docs/replay.md)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from swarm_evolve import _core
+
+FORMAT_VERSION = 1
+EVENT_TYPES = _core.EVENT_TYPES
+
+
+def build_replay(mission, agent_team: list[int], agent_kind: list[str], raw: dict,
+                 agent_group: list[int] | None = None) -> dict[str, np.ndarray]:
+    """Turns the engine's recording into the replay arrays; with `agent_group`, also each agent's entity
+    group (`group`, a name of `group_names`), for per-group legends."""
+    team_names = [t.name for t in mission.teams]
+    out = {
+        "format_version": np.int32(FORMAT_VERSION),
+        "mission": np.str_(mission.name),
+        "dt": np.float64(mission.run.dt),
+        "t": raw["t"],
+        "pos": raw["pos"],
+        "vel": raw["vel"],
+        "att": raw["att"],
+        "alive": raw["alive"],
+        "team": np.array([team_names[t] for t in agent_team], dtype=np.str_),
+        "kind": np.array(agent_kind, dtype=np.str_),
+        "team_names": np.array(team_names, dtype=np.str_),
+        "team_colour": np.array([t.colour for t in mission.teams], dtype=np.uint8).reshape(-1, 3),
+        "team_base": np.array([t.base for t in mission.teams], dtype=np.float64).reshape(-1, 3),
+        "team_base_radius": np.array([t.base_radius for t in mission.teams], dtype=np.float64),
+    }
+    if agent_group is not None:
+        group_names = [e.name for e in mission.entities]
+        out["group"] = np.array([group_names[g] for g in agent_group], dtype=np.str_)
+        out["group_names"] = np.array(group_names, dtype=np.str_)
+    by_type = {name: [] for name in EVENT_TYPES}
+    for code, time, a, b, team, hit in raw["events"]:
+        by_type[EVENT_TYPES[code]].append((time, a, b, team, hit))
+
+    def column(rows, i, dtype):
+        return np.array([r[i] for r in rows], dtype=dtype)
+
+    shots = by_type["shot"]
+    out.update(shot_t=column(shots, 0, np.float64), shot_shooter=column(shots, 1, np.int32),
+               shot_target=column(shots, 2, np.int32), shot_hit=column(shots, 4, bool))
+    kills = by_type["kill"]
+    out.update(kill_t=column(kills, 0, np.float64), kill_killer=column(kills, 1, np.int32),
+               kill_victim=column(kills, 2, np.int32))
+    collisions = sorted(by_type["ground_collision"] + by_type["midair_collision"], key=lambda r: r[0])
+    out.update(collision_t=column(collisions, 0, np.float64), collision_a=column(collisions, 1, np.int32),
+               collision_b=column(collisions, 2, np.int32),
+               collision_kind=np.array(["ground" if r[2] < 0 else "midair" for r in collisions], dtype=np.str_))
+    hits = by_type["base_hit"]
+    out.update(base_hit_t=column(hits, 0, np.float64), base_hit_agent=column(hits, 1, np.int32),
+               base_hit_team=column(hits, 3, np.int32))
+    return out
+
+
+def save_replay(path: str | Path, replay: dict[str, np.ndarray]) -> None:
+    np.savez_compressed(path, **replay)

@@ -1,0 +1,251 @@
+"""Running episodes: `Simulator(mission).run(seed=...) -> EpisodeResult`, many at once with `rollout`, or one
+step by step with `episode`."""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from swarm_evolve import _core
+from swarm_evolve import policy as policy_files
+from swarm_evolve.errors import MissionError
+from swarm_evolve.mission import MissionSpec, load_mission
+from swarm_evolve.replay import build_replay, save_replay
+
+STAT_NAMES = _core.STAT_NAMES  # score, then counts: the engine's TeamStats is the one list of them
+
+# One team's result: `score` (float), then the counts of STAT_NAMES (int) as the engine names them: kills,
+# losses, base_hits, ground_collisions, midair_collisions, shots, hits, survivors, and nonfinite (agents
+# removed because their state became non-finite).
+TeamResult = dataclasses.make_dataclass(
+    "TeamResult", [(name, float if name == "score" else int) for name in STAT_NAMES], frozen=True)
+TeamResult.__module__ = __name__
+
+
+@dataclass(frozen=True)
+class EpisodeResult:
+    mission: str
+    seed: int
+    steps: int
+    sim_time: float
+    wall_time: float
+    teams: dict[str, TeamResult]
+    replay: dict | None = None
+    stage_seconds: dict[str, float] | None = None  # per stage of the step, when run with profile=True
+    groups: dict[str, TeamResult] = dataclasses.field(default_factory=dict)  # per entity group, by its name
+
+    def to_dict(self) -> dict:
+        return {
+            "mission": self.mission,
+            "seed": self.seed,
+            "steps": self.steps,
+            "sim_time": self.sim_time,
+            "wall_time": self.wall_time,
+            "teams": {name: dataclasses.asdict(stats) for name, stats in self.teams.items()},
+            "groups": {name: dataclasses.asdict(stats) for name, stats in self.groups.items()},
+        }
+
+    def save_replay(self, path: str | Path) -> None:
+        if self.replay is None:
+            raise ValueError("this episode was not recorded; run it with record=True")
+        save_replay(path, self.replay)
+
+
+@dataclass(frozen=True)
+class PolicyInfo:
+    """A policy network of the compiled mission and who runs it."""
+
+    name: str
+    layers: tuple[int, ...]
+    activation: str
+    n_params: int
+    teams: tuple[str, ...]  # teams with agents that run it
+    n_agents: int
+    copies: int = 1  # per-agent copies: n_params holds every copy's parameters, end to end
+
+    @property
+    def shape(self) -> str:
+        return policy_files.layer_string(self.layers)
+
+
+class Simulator:
+    """A compiled mission. Compiling happens once; each `run` resets the engine from its seed."""
+
+    def __init__(self, mission: MissionSpec | str | Path, overrides=None):
+        if not isinstance(mission, MissionSpec):
+            mission = load_mission(mission, overrides)
+        elif overrides:
+            raise ValueError("overrides apply when loading a mission file; pass a path, or load it with them")
+        self.mission = mission
+        try:
+            self._model = _core.Model(mission.engine_config())
+        except ValueError as error:
+            # Checks only the engine can make (e.g. a policy's layers against the observation size) are
+            # mission errors too: one line at the CLI, not a traceback.
+            raise MissionError(f"{mission.source}: {error}", file=mission.source) from None
+        self._policies = {p["name"]: PolicyInfo(p["name"], tuple(p["layers"]), p["activation"], p["n_params"],
+                                                tuple(p["teams"]), p["n_agents"], p["copies"])
+                          for p in self._model.policies}
+        self._data = _core.Data(self._model)  # reused by run(): reset per seed
+        self._batch = None                    # a _core.Rollout, made on the first rollout()
+
+    @property
+    def n_agents(self) -> int:
+        return self._model.n_agent
+
+    @property
+    def model(self):
+        """The compiled mission (`swarm_evolve._core.Model`): immutable, shared by every episode."""
+        return self._model
+
+    @property
+    def policies(self) -> dict[str, PolicyInfo]:
+        """Every policy network of the mission: its blocks, plus 'default' when a neural entity names none."""
+        return dict(self._policies)
+
+    def initial_params(self, name: str):
+        """The network's seeded initial parameters (LeCun-uniform from the mission's run.seed), float32."""
+        self._policy_info(name, name)
+        return self._model.initial_policy(name)
+
+    def resolve_policies(self, policies: dict | None) -> dict:
+        """Maps {team or policy name: Policy | parameter vector | policy file path} to {policy name: float32
+        vector}, checking each against the mission's network; raises PolicyError naming both shapes."""
+        out, given_as = {}, {}
+        for key, value in (policies or {}).items():
+            name = self._policy_name(str(key))
+            if name in out:
+                raise policy_files.PolicyError(f"'{key}' and '{given_as[name]}' both set policy '{name}'")
+            out[name] = self._fit(key, self._policy_info(key, name), value)
+            given_as[name] = key
+        return out
+
+    def _policy_info(self, key: str, name: str) -> PolicyInfo:
+        info = self.policies.get(name)
+        if info is None:
+            raise policy_files.PolicyError(f"mission {self.mission.name} has no policy or neural team '{key}'"
+                                           f" (policies: {', '.join(self.policies) or 'none'}; teams running one: "
+                                           f"{', '.join(self._team_policies()) or 'none'})")
+        return info
+
+    def _team_policies(self) -> dict[str, list[str]]:
+        teams: dict[str, list[str]] = {}
+        for info in self.policies.values():
+            for team in info.teams:
+                teams.setdefault(team, []).append(info.name)
+        return teams
+
+    def _policy_name(self, key: str) -> str:
+        """A key names a policy directly, or a team whose neural entities all run one policy."""
+        team_names = [t.name for t in self.mission.teams]
+        running = self._team_policies().get(key, [])
+        if key in team_names and key not in self.policies:
+            if not running:
+                raise policy_files.PolicyError(f"team '{key}' has no neural entities to run a policy")
+            if len(running) > 1:
+                raise policy_files.PolicyError(f"team '{key}' runs several policies ({', '.join(running)}); "
+                                               "give each by its policy name")
+            return running[0]
+        if key in team_names and running and running != [key]:
+            raise policy_files.PolicyError(f"'{key}' is both a team (running {', '.join(running)}) and a policy; "
+                                           "rename one of them")
+        return key
+
+    def _fit(self, key, info: PolicyInfo, value):
+        if isinstance(value, (str, Path)):
+            value = policy_files.load(value)
+        if isinstance(value, policy_files.Policy):
+            what = value.describe()
+            if value.layers != info.layers or value.activation != info.activation:
+                raise policy_files.PolicyError(
+                    f"{what} has layers {value.shape} {value.activation} but mission policy '{info.name}' needs "
+                    f"{info.shape} {info.activation}")
+            if value.obs_version != policy_files.OBS_VERSION:
+                raise policy_files.PolicyError(
+                    f"{what} was trained on observation version {value.obs_version} but the engine computes "
+                    f"version {policy_files.OBS_VERSION}")
+            self._warn_other_mission(value)
+            return value.params
+        params = np.ascontiguousarray(value, dtype=np.float32)
+        if params.ndim != 1 or params.size != info.n_params:
+            raise policy_files.PolicyError(
+                f"parameters for '{key}' have shape {params.shape} but mission policy '{info.name}' "
+                f"({info.shape}) needs {info.n_params}")
+        return params
+
+    def _warn_other_mission(self, policy: policy_files.Policy) -> None:
+        """A policy runs on any mission its shape fits, but one trained elsewhere may fly badly: say so."""
+        trained_on = policy.metadata.get("mission_sha256")
+        if not trained_on:
+            return
+        from swarm_evolve.mission.dump import content_hash
+
+        if trained_on != content_hash(self.mission):
+            warnings.warn(f"{policy.describe()} was trained on another mission: mission "
+                          f"{policy.metadata.get('mission', '?')} with content hash {trained_on[:12]}, and this "
+                          f"mission {self.mission.name} (changed or overridden) has {content_hash(self.mission)[:12]};"
+                          f" it may fly badly here", stacklevel=4)
+
+    def run(self, seed: int | None = None, policies: dict | None = None, record: bool = False,
+            profile: bool = False) -> EpisodeResult:
+        """One episode. `seed` defaults to the mission's run.seed; `profile` times each stage of the step.
+
+        `policies` maps a team name (the policy its neural entities run) or a policy name to a Policy, a flat
+        float32 vector or a policy file path; networks not given run their seeded initial parameters.
+        """
+        params = self.resolve_policies(policies)
+        seed = self._seed(seed)
+        self._data.reset_policies()
+        for name, values in params.items():
+            self._data.set_policy(name, values)
+        start = time.perf_counter()
+        raw = self._data.run(seed, record, profile)
+        return self._result(seed, raw, time.perf_counter() - start)
+
+    def rollout(self, members: list[dict | None], seeds: list[int], record: bool = False) -> list[EpisodeResult]:
+        """Episode b plays `members[b]` (a `policies` mapping, as `run` takes) on `seeds[b]`, all B episodes in
+        lockstep with the GIL released. Each network runs one matrix product per layer over the live agents
+        of every episode that gives it the same parameters, with a summation order fixed per output, so
+        each result equals `run(seeds[b], members[b])` to the bit, whatever B and its batch mates.
+        Each result's wall_time is the batch's divided by B."""
+        if len(members) != len(seeds):
+            raise ValueError(f"{len(members)} members for {len(seeds)} seeds")
+        seeds = [self._seed(s) for s in seeds]
+        resolved = [self.resolve_policies(member) for member in members]
+        if self._batch is None:
+            self._batch = _core.Rollout(self._model)
+        start = time.perf_counter()
+        raws = self._batch.run(seeds, resolved, record)
+        wall = (time.perf_counter() - start) / max(1, len(seeds))
+        return [self._result(seed, raw, wall) for seed, raw in zip(seeds, raws)]
+
+    def episode(self, seed: int | None = None, policies: dict | None = None):
+        """One episode to step from Python (`swarm_evolve.Episode`): observe, read or write, advance."""
+        from swarm_evolve.episode import Episode
+
+        data = _core.Data(self._model)
+        for name, values in self.resolve_policies(policies).items():
+            data.set_policy(name, values)
+        data.reset(self._seed(seed))
+        return Episode(self, data)
+
+    def _seed(self, seed: int | None) -> int:
+        seed = self.mission.run.seed if seed is None else int(seed)
+        if not 0 <= seed < 2**64:
+            raise ValueError(f"seed must be in [0, 2**64), got {seed}")
+        return seed
+
+    def _result(self, seed: int, raw: dict, wall: float) -> EpisodeResult:
+        teams = {name: TeamResult(**{k: stats[k] for k in STAT_NAMES}) for name, stats in raw["teams"].items()}
+        groups = {name: TeamResult(**{k: stats[k] for k in STAT_NAMES}) for name, stats in raw["groups"].items()}
+        replay = None
+        if "replay" in raw:
+            replay = build_replay(self.mission, self._model.agent_team, self._model.agent_kind, raw["replay"],
+                                  self._model.agent_group)
+        return EpisodeResult(self.mission.name, seed, raw["steps"], raw["sim_time"], wall, teams, replay,
+                             raw.get("stage_seconds"), groups)

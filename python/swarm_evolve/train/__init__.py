@@ -1,0 +1,6 @@
+"""Training a mission's policy: `Trainer(TrainConfig(...)).run()`, which `swarm-evolve` wraps."""
+
+from swarm_evolve.train.config import ConfigError, TrainConfig
+from swarm_evolve.train.loop import COLUMNS, TIMING_COLUMNS, Trainer, TrainError
+
+__all__ = ["COLUMNS", "ConfigError", "TIMING_COLUMNS", "TrainConfig", "TrainError", "Trainer"]
