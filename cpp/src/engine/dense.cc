@@ -26,11 +26,11 @@ using namespace dense_math;
 // weight vectors and one broadcast. A tile that does not fit spills its accumulators on every k.
 constexpr int kSub = kPanel / kNativeLanes;
 #if defined(__AVX512F__)
-constexpr int kVectorRegisters = 32, kTilePanels = 3, kTileColumns = 8;  // 24 + 3 + 1 = 28 zmm
+constexpr int kTilePanels = 3, kTileColumns = 8;  // 24 + 3 + 1 = 28 zmm
 #elif defined(__AVX__)
-constexpr int kVectorRegisters = 16, kTilePanels = 1, kTileColumns = 6;  // 12 + 2 + 1 = 15 ymm
+constexpr int kTilePanels = 1, kTileColumns = 6;  // 12 + 2 + 1 = 15 ymm
 #else
-constexpr int kVectorRegisters = 16, kTilePanels = 1, kTileColumns = 2;  // 8 + 4 + 1 = 13 xmm
+constexpr int kTilePanels = 1, kTileColumns = 2;  // 8 + 4 + 1 = 13 xmm
 #endif
 static_assert(kTilePanels * kSub * kTileColumns + kTilePanels * kSub + 1 <= kVectorRegisters,
               "a tile's accumulators, weights and broadcast must fit the vector registers");

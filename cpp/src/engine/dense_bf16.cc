@@ -395,7 +395,7 @@ double gflops_for(double seconds, double flops_per_round, Body body) {
 constexpr int kPeakChains = 24;
 // Independent FMA chains on the fp32 kernel's native vectors: enough to cover FMA latency times
 // throughput, few enough to stay in registers (32 zmm, or 16 ymm/xmm).
-constexpr int kFp32PeakChains = kNativeLanes == 16 ? 24 : 12;
+constexpr int kFp32PeakChains = kVectorRegisters * 3 / 4;  // 24 of 32 registers, 12 of 16
 
 void fp32_rounds(long rounds) {
   NativeVec acc[kFp32PeakChains];

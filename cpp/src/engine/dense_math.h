@@ -11,6 +11,7 @@
 
 #include <cstring>
 
+#include "engine/native_vector.h"
 #include "swarm/dense.h"
 
 namespace swarm {
@@ -18,13 +19,7 @@ namespace dense_math {
 
 typedef float Vec __attribute__((vector_size(kPanel * sizeof(float))));
 typedef int IntVec __attribute__((vector_size(kPanel * sizeof(int))));
-#if defined(__AVX512F__)
-constexpr int kNativeLanes = 16;
-#elif defined(__AVX__)
-constexpr int kNativeLanes = 8;
-#else
-constexpr int kNativeLanes = 4;
-#endif
+constexpr int kNativeLanes = kNativeVectorBytes / sizeof(float);  // 16, 8 or 4
 typedef float NativeVec __attribute__((vector_size(kNativeLanes * sizeof(float))));
 typedef int NativeIntVec __attribute__((vector_size(kNativeLanes * sizeof(int))));
 static_assert(kPanel % kNativeLanes == 0, "a panel is a whole number of native vectors");

@@ -3,6 +3,8 @@
 // are still full 3-D, and the horizontal gap is a valid lower bound for pruning.
 #include "engine/sensing.h"
 
+#include "engine/native_vector.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -199,13 +201,7 @@ namespace {
 // (GCC): arithmetic, comparisons and `mask ? a : b` on it are single vector instructions. A wider vector
 // would not be: GCC keeps it in memory and lowers its selects to scalar code through the stack, which on
 // AVX2 made this scan (eight doubles) a fifth of the whole episode. Eigen 3.4 has no vectorized select.
-#if defined(__AVX512F__)
-constexpr int kScanLanes = 8;
-#elif defined(__AVX__)
-constexpr int kScanLanes = 4;
-#else
-constexpr int kScanLanes = 2;
-#endif
+constexpr int kScanLanes = kNativeVectorBytes / sizeof(double);  // 8, 4 or 2
 typedef double Doubles __attribute__((vector_size(kScanLanes * sizeof(double))));
 
 // scan_lanes: up to kScanLanes observers (rows[0, n)) as the lanes of one vector. Each member's distance
