@@ -74,6 +74,8 @@ def main() -> None:
     parser.add_argument("--workers", type=int, nargs="+", default=[1, 2], help="worker counts to measure")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
+    if min(args.workers) < 1:
+        parser.error(f"--workers must be at least 1, got {min(args.workers)}")
     spec = load_mission(args.mission, args.override)
     figures = {w: measure(spec, w, args.population, args.iterations, args.algo) for w in args.workers}
     efficiency = (figures[1]["iteration"] / (2 * figures[2]["iteration"])) if {1, 2} <= figures.keys() else None

@@ -132,10 +132,16 @@ def main() -> None:
     parser.add_argument("--test-episodes", type=int, default=10)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--out", default="runs/learning")
-    parser.add_argument("--arms", nargs="+", help="only these arms (es, cem, gass, es-m3)")
+    parser.add_argument("--arms", nargs="+", choices=sorted({arm_name(a, m) for st in STUDIES.values() for a, m in st["arms"]}),
+                        help="only these arms of the study")
     parser.add_argument("--step", type=int, help="advance all runs together, K iterations at a time")
     args = parser.parse_args()
     study = STUDIES[args.study]
+    if args.step is not None and args.step < 1:
+        parser.error(f"--step must be at least 1, got {args.step}")
+    missing = set(args.arms or ()) - {arm_name(a, m) for a, m in study["arms"]}
+    if missing:
+        parser.error(f"the {args.study} study has no arm {', '.join(sorted(missing))}")
     population = args.population or study["population"]
     iterations = args.iterations or study["iterations"]
     n_seeds = args.seeds or study["seeds"]
