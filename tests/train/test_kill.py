@@ -164,3 +164,34 @@ def test_sigterm_stops_workers_and_frees_shared_memory(tmp_path, sig):
     assert workers and shared and main.returncode == 130 and "interrupted" in main.stderr.read()
     assert wait_gone(workers, 5.0) == []
     assert not [n for n in shared if os.path.exists(f"/dev/shm/{n}")]  # freed by the run, not the tracker
+
+
+# A process that creates a pool's board and is killed the moment the segment exists, before Python has
+# registered it anywhere: the window that `SharedMemory(create=True)` leaves open (it starts the tracker
+# only afterwards). Prints the segment's name first.
+KILLED_AT_CREATION = """
+import os, signal, sys
+from multiprocessing import shared_memory
+from swarm_evolve.evaluate import LocalPool
+from swarm_evolve.layout import policy_layout
+from swarm_evolve.sim import Simulator
+
+real_open = shared_memory._posixshmem.shm_open
+def open_then_die(name, flags, mode=0o777):
+    fd = real_open(name, flags, mode)
+    print(name.lstrip("/"), flush=True)
+    os.kill(os.getpid(), signal.SIGKILL)
+shared_memory._posixshmem.shm_open = open_then_die
+sim = Simulator(sys.argv[1])
+LocalPool({"blue": policy_layout(sim, "attack")}, workers=1)
+"""
+
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="POSIX shared memory in /dev/shm")
+def test_a_run_killed_as_its_board_is_created_leaves_no_shared_memory():
+    child = subprocess.run([sys.executable, "-c", KILLED_AT_CREATION, MISSION], capture_output=True, text=True,
+                           timeout=120, cwd=REPO)
+    assert child.returncode == -signal.SIGKILL, child.stderr
+    name = child.stdout.split()[-1]
+    assert name.startswith("psm_")
+    assert wait_unlinked({name}, 10.0) == set(), "the board outlived its killed owner"

@@ -11,10 +11,11 @@ from __future__ import annotations
 
 import math
 import multiprocessing
+import secrets
 from collections.abc import Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from multiprocessing import shared_memory
+from multiprocessing import resource_tracker, shared_memory
 
 import numpy as np
 
@@ -24,6 +25,26 @@ from swarm_evolve.evaluate.jobs import Distribution, EpisodeJob, SampleResult
 from swarm_evolve.layout import Layout
 
 MAX_CHUNK = 16  # jobs per task: enough for a batched rollout, small enough to balance the workers
+
+
+def tracked_segment(size: int) -> shared_memory.SharedMemory:
+    """A new shared-memory segment that the resource tracker knows before it exists.
+
+    `SharedMemory(create=True)` creates the segment first and tells the tracker afterwards, and the first
+    registration also starts the tracker process: a parent killed in that window (milliseconds) leaves a
+    /dev/shm file that nothing ever removes. Registered first, a segment is freed when its owner dies at
+    any moment; a name registered but never created costs the tracker one warning.
+    """
+    while True:
+        name = f"psm_{secrets.token_hex(4)}"  # the standard library's own form of name
+        resource_tracker.register(f"/{name}", "shared_memory")
+        try:
+            return shared_memory.SharedMemory(name=name, create=True, size=size)
+        except FileExistsError:
+            resource_tracker.unregister(f"/{name}", "shared_memory")  # another's segment: keep its entry out
+        except BaseException:
+            resource_tracker.unregister(f"/{name}", "shared_memory")
+            raise
 
 
 class LocalPool:
@@ -41,7 +62,7 @@ class LocalPool:
         self.max_retries = max_retries
         self._runner = runner or rollout
         self._version = 0
-        self._shm = shared_memory.SharedMemory(create=True, size=8 * worker.board_size(self.sides))
+        self._shm = tracked_segment(8 * worker.board_size(self.sides))
         self._board = np.ndarray((worker.board_size(self.sides),), dtype=np.float64, buffer=self._shm.buf)
         self._board[:] = 0.0
         self._executor = None
