@@ -118,3 +118,17 @@ def test_a_member_file_starts_a_run(tmp_path):
     best = tmp_path / "a" / "best.npz"
     trainer = Trainer(config(mission, tmp_path / "b", init=str(best)), progress=False)
     assert np.array_equal(trainer.optimizer.mean, load_member(best, trainer.target.layout))
+
+
+def test_per_agent_copies_train_and_their_best_is_a_member_file_swarm_run_flies(tmp_path, capsys):
+    # Weights alone, one block of four networks under the policy's own name: saved as a member file, never as
+    # a policy file of one network (which cannot hold four).
+    per_agent = tmp_path / "per_agent.yaml"
+    per_agent.write_text(TUNED.read_text().split("  gains:")[0].replace("copies: per_group", "copies: per_agent"))
+    Trainer(config(str(per_agent), tmp_path / "run", iterations=1, test_every=0), progress=False).run()
+    best = tmp_path / "run" / "best.npz"
+    layout = mission_layout(Simulator(str(per_agent)))
+    assert layout.names == ("attack",) and layout.size == 4 * 851
+    assert load_member(best, layout).size == layout.size
+    assert run_cli.main([str(per_agent), "--policy", str(best), "--json", "--seed", "3"]) == 0
+    assert json.loads(capsys.readouterr().out)["teams"]["blue"]["score"] is not None

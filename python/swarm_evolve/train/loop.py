@@ -95,7 +95,10 @@ def _optimize_target(sim: Simulator, config: TrainConfig) -> Target:
                              f"'team' key or --team")
         team = teams[0]
     layout = mission_layout(sim)
-    network = sim.policies[optimize.weights[0].policy] if layout.names == (optimize.weights[0].policy,) else None
+    # A policy file holds one network: the layout must be one shared network, not its per-agent copies.
+    first = optimize.weights[0]
+    alone = layout.names == (first.policy,) and first.copies == "shared"
+    network = sim.policies[first.policy] if alone else None
     return Target(layout, team, network)
 
 

@@ -20,6 +20,7 @@
 // comes from the published roll and pitch, air data from the motion model's air-data rows.
 // Controls are written in the motion model's units: throttle [0, 1], surfaces in rad, Beard signs.
 #include <cmath>
+#include <utility>
 
 #include "engine/fast_math.h"
 #include "engine/math.h"
@@ -131,6 +132,18 @@ ParamTable fixed_wing_pid_params() {
   add_loop_params(t, "speed", 0.15, 0.05, 0.0, 5.0, false, "airspeed error -> throttle");
   add_loop_params(t, "speed_pitch", 0.08, 0.01, 0.0, 5.0, false, "climb/descend: airspeed error -> pitch");
   add_loop_params(t, "side_accel", 0.05, 0.05, 0.0, 1e3, false, "lateral acceleration (m/s^2) -> rudder");
+  // The loop gains are tunable, so that a mission's `optimize` section can train the autopilot with the
+  // network (the paper's "mixed parameterizations", Sec. V). A scale is the default's magnitude; a
+  // derivative gain that is off by default gets a tenth of its loop's kp.
+  const std::pair<const char*, double> loop_gain_scales[] = {
+      {"heading_kp", 1.2},      {"heading_ki", 0.02},       {"heading_kd", 0.12},
+      {"roll_kp", 0.4},         {"roll_ki", 0.1},           {"roll_kd", 0.03},
+      {"altitude_kp", 0.04},    {"altitude_ki", 0.004},     {"altitude_kd", 0.004},
+      {"pitch_kp", 0.8},        {"pitch_ki", 0.8},          {"pitch_kd", 0.3},
+      {"speed_kp", 0.15},       {"speed_ki", 0.05},         {"speed_kd", 0.015},
+      {"speed_pitch_kp", 0.08}, {"speed_pitch_ki", 0.01},   {"speed_pitch_kd", 0.008},
+      {"side_accel_kp", 0.05},  {"side_accel_ki", 0.05},    {"side_accel_kd", 0.005}};
+  for (const auto& [name, scale] : loop_gain_scales) mark_tunable(t, name, scale);
   t.push_back(float_param("max_roll_deg", 45.0, "deg", 0.0, 89.0, "desired roll limit"));
   t.push_back(float_param("max_pitch_deg", 25.0, "deg", 0.0, 89.0, "desired pitch limit"));
   t.push_back(float_param("max_alpha_deg", 23.0, "deg", 0.0, 89.0,

@@ -1,0 +1,131 @@
+"""Issue #15's study: the paper's two future-work directions on base_attack_small, at equal episode budgets.
+
+    .venv/bin/python benchmarks/future_work.py [--population 100] [--iterations 100] [--seeds 3] [--step 10]
+
+Every arm trains the same mission, base_attack_small with its ten attackers declared as two groups of five
+in the one spawn box (so a per-group layout has two roles to give networks to; the scenario is the same in
+distribution), for the same number of episodes, with the run seeds 0.. shared between arms:
+
+    shared      one network for all attackers, weights only, ES: the baseline
+    gains-es    weights plus the attackers' autopilot gains (fixed_wing_pid's proportional gains), ES on both
+    gains-gass  the same vector, ES on the weights and GASS (second-order, diagonal) on the gains
+    roles       one network per group (two roles), ES
+    per-agent   one network per attacker (ten copies), ES
+
+Each run is a swarm-evolve run folder OUT/future/ARM-seedS, resumed when it exists (bit for bit), so an
+interrupted study continues; with --step K all runs advance K iterations at a time. Writes
+OUT/future/table.md (final test medians of the mean on each run seed's held-out test seeds, never used in
+training, with a bootstrap 95 % interval of the mean over seeds) and OUT/future/curves.png (learning.py's
+Fig. 4 layout).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import yaml
+
+from learning import final_test, plot, table_row, train, untrained
+
+BASE_MISSION = Path(__file__).resolve().parents[1] / "missions" / "base_attack_small.yaml"
+# The autopilot's proportional gains, searched within [1/4, 4] of their defaults.
+GAINS = ("heading_kp", "roll_kp", "altitude_kp", "pitch_kp", "speed_kp")
+GAIN_RANGE = (0.25, 4.0)
+
+
+def roles_mission(out: Path) -> Path:
+    """base_attack_small with the attackers as two equal groups; written into the study's folder."""
+    mission = yaml.safe_load(BASE_MISSION.read_text())
+    mission["name"] = "base_attack_small_roles"
+    attackers = next(e for e in mission["entities"] if e["team"] == "blue")
+    half = attackers["count"] // 2
+    split = [{**attackers, "count": half}, {**attackers, "count": attackers["count"] - half}]
+    i = mission["entities"].index(attackers)
+    mission["entities"][i : i + 1] = split
+    path = out / "base_attack_small_roles.yaml"
+    out.mkdir(parents=True, exist_ok=True)
+    text = yaml.safe_dump(mission, sort_keys=False)
+    if not path.exists() or path.read_text() != text:
+        path.write_text(text)
+    return path
+
+
+def gain_defaults(mission: Path) -> dict[str, float]:
+    from swarm_evolve.mission import load_mission
+
+    group = next(g for g in load_mission(str(mission)).entities if g.team == "blue")
+    return {name: float(group.controller.params[name]) for name in GAINS}
+
+
+def arms(mission: Path) -> dict[str, dict]:
+    """Each arm's TrainConfig settings: a mission override of its `optimize` section, and block settings."""
+    defaults = gain_defaults(mission)
+    gains = ", ".join(f"{{team: blue, slot: controller, param: {name}, min: {GAIN_RANGE[0] * value:g}, "
+                      f"max: {GAIN_RANGE[1] * value:g}}}" for name, value in defaults.items())
+
+    def optimize(weights: str, with_gains: bool = False) -> tuple[str, ...]:
+        section = f"weights: [{weights}]" + (f", gains: [{gains}]" if with_gains else "")
+        return (f"optimize={{team: blue, {section}}}",)
+
+    return {
+        "shared": dict(),
+        "gains-es": dict(overrides=optimize("{policy: attack}", True)),
+        "gains-gass": dict(overrides=optimize("{policy: attack}", True), blocks={"gains": {"algo": "gass"}}),
+        "roles": dict(overrides=optimize("{policy: attack, copies: per_group}")),
+        "per-agent": dict(overrides=optimize("{policy: attack, copies: per_agent}")),
+    }
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--population", type=int, default=100)
+    parser.add_argument("--iterations", type=int, default=100)
+    parser.add_argument("--seeds", type=int, default=3)
+    parser.add_argument("--test-every", type=int, default=10)
+    parser.add_argument("--test-episodes", type=int, default=10)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--step", type=int, help="advance all runs together, K iterations at a time")
+    parser.add_argument("--arms", nargs="+", help="only these arms (default: all)")
+    parser.add_argument("--out", default="runs/learning")
+    args = parser.parse_args()
+    for name in ("population", "iterations", "seeds", "test_every", "test_episodes", "workers"):
+        if getattr(args, name) < 1:
+            parser.error(f"--{name.replace('_', '-')} must be at least 1, got {getattr(args, name)}")
+    if args.step is not None and args.step < 1:
+        parser.error(f"--step must be at least 1, got {args.step}")
+    out = Path(args.out) / "future"
+    mission = roles_mission(out)
+    settings = arms(mission)
+    unknown = set(args.arms or ()) - set(settings)
+    if unknown:
+        parser.error(f"no arm {', '.join(sorted(unknown))}; the arms are {', '.join(settings)}")
+    chosen = [a for a in settings if not args.arms or a in args.arms]
+    targets = sorted({*range(args.step, args.iterations, args.step), args.iterations}) if args.step else [args.iterations]
+    runs: dict[str, list[list[dict]]] = {}
+    for target in targets:
+        runs = {}
+        for arm in chosen:
+            for seed in range(args.seeds):
+                rows = train(str(mission), out / f"{arm}-seed{seed}", "es", seed, args.population, target, 1,
+                             args.test_every, args.test_episodes, args.workers, **settings[arm])
+                runs.setdefault(arm, []).append(rows)
+                print(f"{arm} seed {seed}: {rows[-1]['iteration']} iterations, {rows[-1]['episodes']} episodes, "
+                      f"final test median {final_test(rows):.2f}", flush=True)
+    baseline = [untrained(str(mission), s, args.test_episodes, args.workers) for s in range(args.seeds)]
+    lines = [f"{mission.name} (base_attack_small, attackers as two groups of five): ES defaults, N "
+             f"{args.population}, {args.iterations} iterations, {args.seeds} run seed(s) per arm, "
+             f"{args.test_episodes} held-out test episodes per seed; gains {', '.join(GAINS)} in "
+             f"[{GAIN_RANGE[0]:g}, {GAIN_RANGE[1]:g}] x default", "",
+             "| arm | final test median per seed | mean | bootstrap 95 % CI of the mean |", "|---|---|---|---|",
+             table_row("untrained", baseline)]
+    lines += [table_row(f"{arm} ({seeds[0][-1]['episodes']} episodes)", [final_test(r) for r in seeds])
+              for arm, seeds in runs.items()]
+    table = "\n".join(lines)
+    (out / "table.md").write_text(table + "\n")
+    plot(runs, out / "curves.png", f"issue #15 on base_attack_small: N {args.population}, {args.seeds} seed(s) per arm")
+    print(table)
+
+
+if __name__ == "__main__":
+    main()
