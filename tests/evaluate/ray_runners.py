@@ -25,3 +25,9 @@ def straggle_at(seed, seconds, sim, members, seeds):
     if seed in seeds:
         time.sleep(seconds)
     return rollout(sim, members, seeds)
+
+
+def note_pid(folder, sim, members, seeds):
+    """Records which process ran a rollout: an empty file `folder`/PID."""
+    open(os.path.join(folder, str(os.getpid())), "w").close()
+    return rollout(sim, members, seeds)

@@ -140,3 +140,22 @@ def test_opponents_fill_their_own_sides(make_evaluator):
 def test_bad_jobs_are_refused_before_they_run(make_evaluator, sides, job, fragment):
     with pytest.raises(ValueError, match=fragment):
         make_evaluator(sides, 1).evaluate([job])
+
+
+def test_a_task_of_many_episodes_runs_in_rollouts_of_at_most_rollout_batch(sides, distribution):
+    # Ray's tasks carry up to 50 episodes; a worker still runs them ROLLOUT_BATCH at a time, and the split
+    # changes no result (each episode has the bits it has alone).
+    from swarm_evolve.evaluate.context import ROLLOUT_BATCH, EvaluationContext, run_jobs
+
+    widths = []
+
+    def recording(sim, members, seeds):
+        widths.append(len(seeds))
+        return sim.rollout(members, seeds)
+
+    jobs = seeded_jobs(7, 5)  # 35 episodes
+    batched, single = EvaluationContext(sides, recording), EvaluationContext(sides)
+    batched.distributions = single.distributions = {"blue": distribution}
+    together = run_jobs(batched, jobs)
+    assert widths == [ROLLOUT_BATCH, ROLLOUT_BATCH, 35 - 2 * ROLLOUT_BATCH]
+    assert scores(together) == [s for job in jobs for s in scores(run_jobs(single, [job]))]

@@ -20,7 +20,7 @@ from swarm_evolve.sim import Simulator
 from swarm_evolve.train import TIMING_COLUMNS, TrainConfig, Trainer
 from swarm_evolve.train.run_folder import load_checkpoint
 from swarm_evolve.train.skipped import told_fitness
-from tests.evaluate.ray_runners import stall_once_at, straggle_at
+from tests.evaluate.ray_runners import note_pid, stall_once_at, straggle_at
 
 MISSION = Path(__file__).parents[1] / "train" / "missions" / "train_small.yaml"
 
@@ -52,19 +52,30 @@ def reference(sides, distribution):
         return scores(pool.evaluate(jobs(6, 10), {"blue": distribution}))
 
 
-def test_chunks_hold_10_to_50_episodes():
+def test_chunks_hold_10_to_50_episodes_and_shrink_towards_the_end():
     for n, episodes, actors in ((300, 1, 2), (300, 1, 16), (300, 4, 2), (7, 2, 2)):
         chunks = chunk_jobs(jobs(n, episodes), actors)
         sizes = [sum(len(j.seeds) for j in chunk) for chunk in chunks]
         assert [j for chunk in chunks for j in chunk] == jobs(n, episodes)
         assert all(MIN_EPISODES <= s <= MAX_EPISODES for s in sizes[:-1]), sizes
         assert sizes[-1] <= MAX_EPISODES
+        assert sizes == sorted(sizes, reverse=True), sizes  # the last chunks, which the actors end on, are small
+    sizes = [sum(len(j.seeds) for j in chunk) for chunk in chunk_jobs(jobs(300, 1), 2)]
+    assert sizes[0] == 38 and sizes[-2] == MIN_EPISODES  # a quarter of an actor's share, then down to 10
 
 
 @pytest.mark.parametrize("actors", [1, 2])
 def test_ray_gives_local_pools_bits(ray_cluster, sides, distribution, reference, actors):
     with RayPool(sides, actors) as pool:
         assert scores(pool.evaluate(jobs(6, 10), {"blue": distribution})) == reference
+
+
+def test_every_actor_gets_a_chunk_before_any_gets_a_second(ray_cluster, sides, distribution, tmp_path):
+    # 20 one-episode jobs are two chunks of 10: one for each actor, not both queued on the first.
+    with RayPool(sides, 2, runner=functools.partial(note_pid, str(tmp_path))) as pool:
+        assert len(chunk_jobs(jobs(20, 1), 2)) == 2
+        pool.evaluate(jobs(20, 1), {"blue": distribution})
+        assert sorted(int(p.name) for p in tmp_path.iterdir()) == sorted(pool.pids())
 
 
 def test_an_actor_killed_by_its_pid_mid_call_changes_nothing(ray_cluster, sides, distribution, reference,

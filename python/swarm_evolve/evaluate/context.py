@@ -19,6 +19,11 @@ from swarm_evolve.layout import Layout, WeightBlock, with_gains
 from swarm_evolve.optim import make_member
 
 
+# Episodes one rollout runs in lockstep, whatever a task carries: past about 16 the batch's observations and
+# activations no longer fit the L2 cache beside the weights, and episodes get slower (docs/performance.md).
+ROLLOUT_BATCH = 16
+
+
 def rollout(sim, members: list[dict], seeds: list[int]):
     """The default runner: the simulator's batched rollout. Tests pass one that crashes a worker."""
     return sim.rollout(members, seeds)
@@ -82,7 +87,8 @@ def _episode_inputs(context: EvaluationContext, job: EpisodeJob) -> tuple[dict, 
 
 
 def run_jobs(context: EvaluationContext, jobs: list[EpisodeJob]) -> list[SampleResult]:
-    """Runs `jobs`, batching the episodes of jobs that share a compiled mission into one rollout."""
+    """Runs `jobs`, batching the episodes of jobs that share a compiled mission into rollouts of at most
+    ROLLOUT_BATCH episodes."""
     inputs = [_episode_inputs(context, job) for job in jobs]
     batches: dict[tuple, list[int]] = {}
     for j, (_, gains) in enumerate(inputs):
@@ -92,8 +98,11 @@ def run_jobs(context: EvaluationContext, jobs: list[EpisodeJob]) -> list[SampleR
     for gains, members in batches.items():
         members_per_episode = [inputs[j][0] for j in members for _ in jobs[j].seeds]
         seeds = [seed for j in members for seed in jobs[j].seeds]
+        sim = context.simulator(gains)
         started = time.perf_counter()
-        results = context.runner(context.simulator(gains), members_per_episode, seeds)
+        results = [result for b in range(0, len(seeds), ROLLOUT_BATCH)
+                   for result in context.runner(sim, members_per_episode[b : b + ROLLOUT_BATCH],
+                                                seeds[b : b + ROLLOUT_BATCH])]
         per_episode = (time.perf_counter() - started) / max(len(seeds), 1)
         for j in members:
             episodes[j], results = results[: len(jobs[j].seeds)], results[len(jobs[j].seeds):]

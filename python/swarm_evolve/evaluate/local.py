@@ -2,14 +2,13 @@
 
 Workers (spawned, so nothing of the parent's state leaks in) compile the mission once. Per call the
 sides' distributions are written once into shared memory; a job then carries only its seeds and, for a
-seeded member, (noise seed, sign). Jobs travel in chunks so a worker's rollout batches several episodes.
-A worker that dies takes its pool with it (concurrent.futures reports BrokenProcessPool): the pool is
+seeded member, (noise seed, sign). Jobs travel in chunks (evaluate/chunks.py), so a worker's rollout
+batches several episodes. A worker that dies takes its pool with it (concurrent.futures reports BrokenProcessPool): the pool is
 rebuilt and the unfinished chunks run again, so a lost episode never fails an iteration.
 """
 
 from __future__ import annotations
 
-import math
 import multiprocessing
 import secrets
 from collections.abc import Mapping, Sequence
@@ -20,12 +19,10 @@ from multiprocessing import resource_tracker, shared_memory
 import numpy as np
 
 from swarm_evolve.evaluate import worker
-from swarm_evolve.evaluate.context import check_jobs, rollout
+from swarm_evolve.evaluate.chunks import guided_chunks
+from swarm_evolve.evaluate.context import ROLLOUT_BATCH, check_jobs, rollout
 from swarm_evolve.evaluate.jobs import Distribution, EpisodeJob, SampleResult
 from swarm_evolve.layout import Layout
-
-MAX_CHUNK = 16  # jobs per task: enough for a batched rollout, small enough to balance the workers
-
 
 def tracked_segment(size: int) -> shared_memory.SharedMemory:
     """A new shared-memory segment that the resource tracker knows before it exists.
@@ -106,8 +103,9 @@ class LocalPool:
         if distributions:
             self._version += 1
             worker.write_board(self._board, self.sides, self._version, distributions)
-        size = max(1, min(MAX_CHUNK, math.ceil(len(jobs) / (4 * self.workers))))
-        chunks = [jobs[i : i + size] for i in range(0, len(jobs), size)]
+        # A task here costs a pickle and a pipe (well under a millisecond): up to one rollout's batch, then
+        # down to single episodes at the end of the call.
+        chunks = guided_chunks(jobs, self.workers, 1, ROLLOUT_BATCH)
         return [result for chunk in self._run(chunks) for result in chunk]
 
     def _run(self, chunks: list[list[EpisodeJob]]) -> list[list[SampleResult]]:

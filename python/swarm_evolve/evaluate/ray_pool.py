@@ -2,9 +2,10 @@
 
 Each actor builds one EvaluationContext when it starts, so it compiles the mission once. Per call the
 sides' distributions go into the object store once (`ray.put`); every task carries that reference and a
-chunk of jobs worth 10-50 episodes, since one Ray task costs about a millisecond. The driver keeps two
-chunks queued on each actor (one running, one waiting, so an actor never idles on a round trip) and hands
-the next chunk to whichever actor returns first.
+chunk of jobs worth 10-50 episodes, since one Ray task costs about a millisecond, the chunks shrinking
+towards the end of the call (evaluate/chunks.py). The driver keeps two chunks queued on each actor (one
+running, one waiting, so an actor never idles on a round trip), giving every actor its first before any
+its second, and hands the next chunk to whichever actor returns first.
 
 Faults: when an actor's process dies (killed, out of memory, its node lost), its tasks fail with an
 actor error. Its chunks go back into the queue and a fresh actor takes its place. A job's result is a pure
@@ -26,6 +27,7 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from swarm_evolve.evaluate.chunks import guided_chunks
 from swarm_evolve.evaluate.context import EvaluationContext, check_jobs, rollout, run_jobs
 from swarm_evolve.evaluate.errors import EvaluatorError
 from swarm_evolve.evaluate.jobs import Distribution, EpisodeJob, SampleResult
@@ -60,21 +62,8 @@ class EpisodeActor:
 
 
 def chunk_jobs(jobs: list[EpisodeJob], actors: int) -> list[list[EpisodeJob]]:
-    """Consecutive jobs in chunks of 10-50 episodes, some four per actor when there are enough. A job is
-    never split (its result is one sample), so a job of over 50 episodes is a chunk of its own."""
-    episodes = sum(len(job.seeds) for job in jobs)
-    target = min(MAX_EPISODES, max(MIN_EPISODES, math.ceil(episodes / (4 * actors))))
-    chunks, current, count = [], [], 0
-    for job in jobs:
-        if current and count + len(job.seeds) > MAX_EPISODES:
-            chunks.append(current)
-            current, count = [], 0
-        current.append(job)
-        count += len(job.seeds)
-        if count >= target:
-            chunks.append(current)
-            current, count = [], 0
-    return chunks + ([current] if current else [])
+    """Tasks of 10-50 episodes, shrinking towards the end of the call (see guided_chunks)."""
+    return guided_chunks(jobs, actors, MIN_EPISODES, MAX_EPISODES)
 
 
 class RayPool:
@@ -189,13 +178,15 @@ class RayPool:
                 if timeout <= 0:
                     break
             mark = time.perf_counter()
-            for a in sorted(range(self.workers), key=lambda a: len(self._queued[a])):
-                if None in self._queued[a].values():
-                    continue  # a straggler from an earlier call: nothing more waits behind it
-                while waiting and len(self._queued[a]) < QUEUED_PER_ACTOR:
-                    c = waiting.popleft()
-                    self._queued[a][self._actors[a].run.remote(published, chunks[c])] = c
-                    stats["tasks"] += 1
+            # Level by level, so that every free actor has a chunk running before any gets one waiting.
+            for depth in range(1, QUEUED_PER_ACTOR + 1):
+                for a in range(self.workers):
+                    if None in self._queued[a].values():
+                        continue  # a straggler from an earlier call: nothing more waits behind it
+                    if waiting and len(self._queued[a]) < depth:
+                        c = waiting.popleft()
+                        self._queued[a][self._actors[a].run.remote(published, chunks[c])] = c
+                        stats["tasks"] += 1
             stats["dispatch_s"] += time.perf_counter() - mark
             owner = {ref: a for a, queued in enumerate(self._queued) for ref in queued}
             ready, _ = ray.wait(list(owner), num_returns=1, timeout=timeout)
