@@ -92,7 +92,7 @@ py::list ModelHandle::policies() const {
     d["activation"] = activation_name(net.activation);
     d["n_params"] = net.n_params;
     d["copies"] = net.copies;
-    d["precision"] = net.kernel == DenseKernel::Fp32 ? "fp32" : "bf16";  // as run, after any fallback
+    d["precision"] = kPrecisionNames[net.kernel == DenseKernel::Fp32 ? 0 : 1];  // as run, after any fallback
     d["kernel"] = dense_kernel_name(net.kernel);
     std::vector<std::string> teams;
     for (int t : net.teams) teams.push_back(model->teams[t].name);

@@ -63,6 +63,9 @@ PYBIND11_MODULE(_core, m) {
   m.attr("ACTIVATIONS") = py::make_tuple(kActivationNames[0], kActivationNames[1], kActivationNames[2]);
   m.attr("STAT_NAMES") = stat_names();
   m.attr("PRECISIONS") = py::make_tuple(kPrecisionNames[0], kPrecisionNames[1]);
+  m.attr("DEFAULT_POLICY_NAME") = kDefaultPolicyName;
+  m.attr("DEFAULT_POLICY_HIDDEN") =
+      py::make_tuple(kDefaultPolicyHidden[0], kDefaultPolicyHidden[1], kDefaultPolicyHidden[2]);
   m.attr("MAX_TEAMS") = kMaxTeams;
   m.attr("POSITION_LIMIT") = kPositionLimit;
   m.attr("MISSION_SCHEMA") = mission_schema();

@@ -11,14 +11,11 @@
 
 namespace swarm {
 
-const char* const kDefaultPolicyName = "default";
-
 namespace {
 
 Activation parse_activation(const PolicyConfig& c) {
-  if (c.activation == "tanh") return Activation::Tanh;
-  if (c.activation == "relu") return Activation::Relu;
-  if (c.activation == "linear") return Activation::Linear;
+  for (int a = 0; a < 3; ++a)
+    if (c.activation == kActivationNames[a]) return static_cast<Activation>(a);
   throw std::invalid_argument("policy '" + c.name + "' has unknown activation '" + c.activation +
                               "' (tanh, relu or linear)");
 }
@@ -72,7 +69,7 @@ PolicyNet make_policy_net(const PolicyConfig& c, uint64_t mission_seed) {
   if (c.precision != kPrecisionNames[0] && c.precision != kPrecisionNames[1])
     throw std::invalid_argument("policy '" + c.name + "' has unknown precision '" + c.precision + "' (fp32 or bf16)");
   net.precision = c.precision;
-  if (c.precision == "bf16") {
+  if (c.precision == kPrecisionNames[1]) {
     net.kernel = bf16_kernel_available();
     net.precision_fallback = net.kernel == DenseKernel::Fp32;
   }
@@ -101,7 +98,9 @@ int resolve_policy(Model& m, const std::string& name) {
   int p = find_policy(m, wanted);
   if (p >= 0) return p;
   if (wanted != kDefaultPolicyName) throw std::invalid_argument("an entity group names unknown policy '" + wanted + "'");
-  PolicyConfig def{kDefaultPolicyName, {m.obs_size, 200, 200, 50, kPolicyOutputs}, "tanh"};
+  PolicyConfig def;
+  def.name = kDefaultPolicyName;
+  def.layers = {m.obs_size, kDefaultPolicyHidden[0], kDefaultPolicyHidden[1], kDefaultPolicyHidden[2], kPolicyOutputs};
   m.policy_nets.push_back(make_policy_net(def, m.seed));
   return static_cast<int>(m.policy_nets.size()) - 1;
 }

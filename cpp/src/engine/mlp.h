@@ -13,9 +13,6 @@
 
 namespace swarm {
 
-// Used by neural groups that name no policy: SPEC §5's 102-200-200-50-3 tanh, shared by all of them.
-extern const char* const kDefaultPolicyName;
-
 int policy_param_count(const std::vector<int>& layers);
 
 // Checks the layer sizes and activation and draws the initial parameters from the mission seed.

@@ -17,7 +17,7 @@ MAX_TEAMS = _core.MAX_TEAMS  # the engine's fixed-size per-team scratch arrays
 MAX_STEPS = 2**31 - 1     # the engine counts steps in an int
 MAX_PARAMS = 2**31 - 1    # and policy parameters too
 POLICY_AUTONOMY = "neural"  # the one autonomy that runs a policy network
-DEFAULT_POLICY_LAYERS = (OBS_SIZE, 200, 200, 50, N_OUTPUTS)
+DEFAULT_POLICY_LAYERS = (OBS_SIZE, *_core.DEFAULT_POLICY_HIDDEN, N_OUTPUTS)  # the network of the policy named none
 # Engine memory per agent: its state columns, grids, observation and event buffers, measured on the
 # shipped missions with margin (about 9 KB seen). Each policy holds its parameters a few times over
 # (initial, current, the caller's float64 copy) and one activation column per layer and agent.

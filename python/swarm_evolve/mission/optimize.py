@@ -6,13 +6,13 @@ validated mission cannot fail on the user's input.
 
 from __future__ import annotations
 
-from swarm_evolve import registry
+from swarm_evolve import _core, registry
 from swarm_evolve.mission.schema import BLOCK, BLOCK_OPTIONS, GAIN, OPTIMIZE, WEIGHTS
 from swarm_evolve.mission.spec import BlockSpec, EntitySpec, GainSpec, OptimizeSpec, WeightsSpec
 
 GAINS_BLOCK = "gains"  # the block all of a layout's gains are in
 
-IMPLICIT_POLICY = "default"  # what a neural group that names no policy runs (the engine's name for it)
+IMPLICIT_POLICY = _core.DEFAULT_POLICY_NAME  # what a neural group that names no policy runs
 
 
 def build_optimize(ctx, node, entities: tuple[EntitySpec, ...], team_names: list[str]) -> OptimizeSpec:
