@@ -26,7 +26,7 @@ from pathlib import Path
 
 import yaml
 
-from learning import final_test, plot, table_row, train, untrained
+from learning import final_test, plot, progress_table, table_row, train, untrained
 
 BASE_MISSION = Path(__file__).resolve().parents[1] / "missions" / "base_attack_small.yaml"
 # The autopilot's proportional gains, searched within [1/4, 4] of their defaults.
@@ -121,6 +121,7 @@ def main() -> None:
              table_row("untrained", baseline)]
     lines += [table_row(f"{arm} ({seeds[0][-1]['episodes']} episodes)", [final_test(r) for r in seeds])
               for arm, seeds in runs.items()]
+    lines += ["", "Test median of the mean at each test point, per seed:", "", *progress_table(runs)]
     table = "\n".join(lines)
     (out / "table.md").write_text(table + "\n")
     plot(runs, out / "curves.png", f"issue #15 on base_attack_small: N {args.population}, {args.seeds} seed(s) per arm")

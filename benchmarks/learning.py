@@ -82,6 +82,27 @@ def table_row(label: str, values: list[float]) -> str:
     return f"| {label} | {', '.join(f'{v:.2f}' for v in values)} | {np.mean(values):.2f} | {low:.2f} to {high:.2f} |"
 
 
+def progress_table(runs: dict[str, list[list[dict]]]) -> list[str]:
+    """The test median of the mean at every test point, per arm: with one seed, with the quartiles of its
+    test episodes; with several, each seed's median."""
+    tested = sorted({(r["iteration"], r["episodes"]) for seeds in runs.values() for rows in seeds for r in rows
+                     if r["test_median"] is not None})
+    lines = ["| iterations (episodes per arm) | " + " | ".join(runs) + " |", "|---" * (len(runs) + 1) + "|"]
+    for iteration, episodes in tested:
+        cells = []
+        for seeds in runs.values():
+            found = [next((r for r in rows if r["iteration"] == iteration and r["test_median"] is not None), None)
+                     for rows in seeds]
+            if any(r is None for r in found):
+                cells.append("not run")
+            elif len(found) == 1:
+                cells.append(f"{found[0]['test_median']:.1f} ({found[0]['test_q25']:.1f} to {found[0]['test_q75']:.1f})")
+            else:
+                cells.append(", ".join(f"{r['test_median']:.1f}" for r in found))
+        lines.append(f"| {iteration} ({episodes:,}) | " + " | ".join(cells) + " |")
+    return lines
+
+
 def plot(runs: dict[str, list[list[dict]]], out: Path, title: str) -> Path:
     """Fig. 4 layout; each arm's line is the median over its seeds, the band the median of their quartiles."""
     import matplotlib
@@ -174,6 +195,7 @@ def main() -> None:
              table_row("untrained", baseline)]
     lines += [table_row(f"{arm} ({seeds[0][-1]['episodes']} episodes)", [final_test(r) for r in seeds])
               for arm, seeds in runs.items()]
+    lines += ["", "Test median of the mean at each test point:", "", *progress_table(runs)]
     table = "\n".join(lines)
     (out / "table.md").write_text(table + "\n")
     plot(runs, out / "curves.png", f"{Path(mission).stem}: N {population}, {n_seeds} seed(s) per arm")
