@@ -20,6 +20,8 @@ from swarm_evolve import policy as policy_files
 from swarm_evolve.mission import load_mission
 from swarm_evolve.sim import Simulator
 
+from bench_cli import run
+
 
 def recorded_observations(sim: Simulator, name: str, params, episodes: int, every: int) -> np.ndarray:
     teams = set(sim.policies[name].teams)
@@ -70,4 +72,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    run(main)

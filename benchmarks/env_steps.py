@@ -20,6 +20,8 @@ import numpy as np
 from swarm_evolve.env import ParallelEnv
 from swarm_evolve.sim import Simulator
 
+from bench_cli import run
+
 MISSIONS = ("missions/base_attack_small.yaml", "missions/base_attack.xml")
 
 
@@ -76,4 +78,4 @@ def main(argv=None) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    run(main)

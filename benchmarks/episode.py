@@ -22,9 +22,10 @@ import time
 import numpy as np
 
 from swarm_evolve import _core
-from swarm_evolve.errors import MissionError
 from swarm_evolve.mission import load_mission
 from swarm_evolve.sim import Simulator
+
+from bench_cli import run
 
 TEAM_SIZES = (100, 500, 2000)
 BATCHES = (1, 4, 16)
@@ -106,12 +107,9 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
-    try:
-        episode = episode_figures(args.mission, args.override, args.repeats)
-        batches = batch_figures(args.mission, args.override, args.repeats)
-        scaling = scaling_figures(args.mission, args.override, max(1, args.repeats - 1))
-    except MissionError as error:
-        parser.exit(2, f"error: {error}\n")
+    episode = episode_figures(args.mission, args.override, args.repeats)
+    batches = batch_figures(args.mission, args.override, args.repeats)
+    scaling = scaling_figures(args.mission, args.override, max(1, args.repeats - 1))
     growth = scaling[TEAM_SIZES[-1]]["us_per_agent_step_without_mlp"] / scaling[TEAM_SIZES[0]]["us_per_agent_step_without_mlp"]
     if args.json:
         print(json.dumps({"episode": episode, "batches": batches, "scaling": scaling, "growth_without_mlp": growth}))
@@ -134,4 +132,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    run(main)

@@ -29,6 +29,8 @@ from swarm_evolve.mission import load_mission
 from swarm_evolve.optim import make_optimizer
 from swarm_evolve.sim import Simulator
 
+from bench_cli import run
+
 
 def measure(spec, workers: int, population: int, iterations: int, algo: str) -> dict:
     sim = Simulator(spec)
@@ -98,4 +100,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    run(main)

@@ -28,6 +28,8 @@ from swarm_evolve.mission import load_mission
 from swarm_evolve.optim import make_optimizer
 from swarm_evolve.sim import Simulator
 
+from bench_cli import run
+
 
 def iterations(sim, population: int, count: int):
     """(jobs, distributions) of `count` + 1 ES iterations; the mean stays put, so both pools get the same."""
@@ -101,4 +103,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    run(main)

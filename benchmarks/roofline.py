@@ -27,9 +27,10 @@ import time
 import numpy as np
 
 from swarm_evolve import _core
-from swarm_evolve.errors import MissionError
 from swarm_evolve.mission import load_mission
 from swarm_evolve.sim import Simulator
+
+from bench_cli import run
 
 BATCHES = (1, 4, 16)
 
@@ -136,10 +137,7 @@ def main() -> None:
     parser.add_argument("--batches", type=int, nargs="+", default=list(BATCHES))
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
-    try:
-        r = roofline_figures(args.mission, args.override, args.repeats, tuple(args.batches))
-    except MissionError as error:
-        parser.exit(2, f"error: {error}\n")
+    r = roofline_figures(args.mission, args.override, args.repeats, tuple(args.batches))
     if args.json:
         print(json.dumps(r))
     else:
@@ -147,4 +145,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    run(main)

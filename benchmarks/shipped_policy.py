@@ -16,6 +16,8 @@ from swarm_evolve import policy as policy_files
 from swarm_evolve.evaluate import test_seeds
 from swarm_evolve.sim import Simulator
 
+from bench_cli import run
+
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -37,4 +39,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    run(main)

@@ -17,7 +17,7 @@ def add_version(parser) -> None:
                         version=f"{parser.prog} {__version__} (distribution {DISTRIBUTION}, import package swarm)")
 
 
-DISTRIBUTION = "swarm-evolve"  # the name pip knows; the import name is `swarm` (README: Installing)
+DISTRIBUTION = "swarm-evolve"  # the name pip knows; the import name is `swarm_evolve` (README: Installing)
 
 
 class UserError(Exception):
