@@ -10,11 +10,12 @@ USAGE_ERROR = 2
 
 
 def add_version(parser) -> None:
-    """`--version` prints the command, the package version and the distribution that installed it."""
-    from swarm_evolve import __version__
+    """`--version` prints the command, the package version, the distribution that installed it and the
+    name it imports as."""
+    import swarm_evolve
 
-    parser.add_argument("--version", action="version",
-                        version=f"{parser.prog} {__version__} (distribution {DISTRIBUTION}, import package swarm)")
+    parser.add_argument("--version", action="version", version=f"{parser.prog} {swarm_evolve.__version__} "
+                        f"(distribution {DISTRIBUTION}, import package {swarm_evolve.__name__})")
 
 
 DISTRIBUTION = "swarm-evolve"  # the name pip knows; the import name is `swarm_evolve` (README: Installing)
