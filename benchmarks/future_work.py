@@ -26,7 +26,7 @@ from pathlib import Path
 
 import yaml
 
-from learning import final_test, plot, progress_table, table_row, train, untrained
+from learning import final_test, train, untrained, write_results
 
 BASE_MISSION = Path(__file__).resolve().parents[1] / "missions" / "base_attack_small.yaml"
 # The autopilot's proportional gains, searched within [1/4, 4] of their defaults.
@@ -113,19 +113,12 @@ def main() -> None:
                 print(f"{arm} seed {seed}: {rows[-1]['iteration']} iterations, {rows[-1]['episodes']} episodes, "
                       f"final test median {final_test(rows):.2f}", flush=True)
     baseline = [untrained(str(mission), s, args.test_episodes, args.workers) for s in range(args.seeds)]
-    lines = [f"{mission.name} (base_attack_small, attackers as two groups of five): ES defaults, N "
-             f"{args.population}, {args.iterations} iterations, {args.seeds} run seed(s) per arm, "
-             f"{args.test_episodes} held-out test episodes per seed; gains {', '.join(GAINS)} in "
-             f"[{GAIN_RANGE[0]:g}, {GAIN_RANGE[1]:g}] x default", "",
-             "| arm | final test median per seed | mean | bootstrap 95 % CI of the mean |", "|---|---|---|---|",
-             table_row("untrained", baseline)]
-    lines += [table_row(f"{arm} ({seeds[0][-1]['episodes']} episodes)", [final_test(r) for r in seeds])
-              for arm, seeds in runs.items()]
-    lines += ["", "Test median of the mean at each test point, per seed:", "", *progress_table(runs)]
-    table = "\n".join(lines)
-    (out / "table.md").write_text(table + "\n")
-    plot(runs, out / "curves.png", f"issue #15 on base_attack_small: N {args.population}, {args.seeds} seed(s) per arm")
-    print(table)
+    header = (f"{mission.name} (base_attack_small, attackers as two groups of five): ES defaults, N "
+              f"{args.population}, {args.iterations} iterations, {args.seeds} run seed(s) per arm, "
+              f"{args.test_episodes} held-out test episodes per seed; gains {', '.join(GAINS)} in "
+              f"[{GAIN_RANGE[0]:g}, {GAIN_RANGE[1]:g}] x default")
+    print(write_results(out, header, baseline, runs,
+                        f"issue #15 on base_attack_small: N {args.population}, {args.seeds} seed(s) per arm"))
 
 
 if __name__ == "__main__":

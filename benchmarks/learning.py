@@ -103,6 +103,20 @@ def progress_table(runs: dict[str, list[list[dict]]]) -> list[str]:
     return lines
 
 
+def write_results(out: Path, header: str, baseline: list[float], runs: dict[str, list[list[dict]]], title: str) -> str:
+    """Writes a study's OUT/table.md (the header line, each arm's final test medians with the bootstrap
+    interval of their mean, then the test median at each test point) and OUT/curves.png; returns the table."""
+    lines = [header, "", "| arm | final test median per seed | mean | bootstrap 95 % CI of the mean |",
+             "|---|---|---|---|", table_row("untrained", baseline)]
+    lines += [table_row(f"{arm} ({seeds[0][-1]['episodes']} episodes)", [final_test(r) for r in seeds])
+              for arm, seeds in runs.items()]
+    lines += ["", "Test median of the mean at each test point, per seed:", "", *progress_table(runs)]
+    table = "\n".join(lines)
+    (out / "table.md").write_text(table + "\n")
+    plot(runs, out / "curves.png", title)
+    return table
+
+
 def plot(runs: dict[str, list[list[dict]]], out: Path, title: str) -> Path:
     """Fig. 4 layout; each arm's line is the median over its seeds, the band the median of their quartiles."""
     import matplotlib
@@ -189,17 +203,9 @@ def main() -> None:
     pinned = PINNED.get(args.study, {})
     settings = ", ".join(f"{a} σ {pinned.get(a, {}).get('sigma', OPTIMIZERS[a].DEFAULTS['sigma']):g} "
                          f"lr {pinned.get(a, {}).get('lr', OPTIMIZERS[a].DEFAULTS['lr']):g}" for a in dict(arms))
-    lines = [f"{mission}: N {population}, {iterations} iterations, {n_seeds} run seed(s) per arm, "
-             f"{args.test_episodes} held-out test episodes per seed; defaults: {settings}", "",
-             "| arm | final test median per seed | mean | bootstrap 95 % CI of the mean |", "|---|---|---|---|",
-             table_row("untrained", baseline)]
-    lines += [table_row(f"{arm} ({seeds[0][-1]['episodes']} episodes)", [final_test(r) for r in seeds])
-              for arm, seeds in runs.items()]
-    lines += ["", "Test median of the mean at each test point:", "", *progress_table(runs)]
-    table = "\n".join(lines)
-    (out / "table.md").write_text(table + "\n")
-    plot(runs, out / "curves.png", f"{Path(mission).stem}: N {population}, {n_seeds} seed(s) per arm")
-    print(table)
+    header = (f"{mission}: N {population}, {iterations} iterations, {n_seeds} run seed(s) per arm, "
+              f"{args.test_episodes} held-out test episodes per seed; defaults: {settings}")
+    print(write_results(out, header, baseline, runs, f"{Path(mission).stem}: N {population}, {n_seeds} seed(s) per arm"))
 
 
 if __name__ == "__main__":
