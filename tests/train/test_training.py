@@ -2,6 +2,7 @@
 crash recovery, errors and plots."""
 
 import json
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -90,6 +91,36 @@ def test_resume_drops_rows_written_after_the_last_checkpoint(reference_run, tmp_
     Trainer(config(out, iterations=4), resume=True, progress=False).run()
     rows = [json.loads(line) for line in (out / "metrics.jsonl").read_text().splitlines()]
     assert untimed(rows) == untimed(reference)
+
+
+def test_a_moved_run_folder_resumes_bit_for_bit_from_a_moved_mission(reference_run, tmp_path):
+    """A run folder and its mission copied elsewhere (another clone, another machine) resume as written."""
+    _, reference = reference_run
+    first = tmp_path / "first"
+    Trainer(config(first, iterations=2), progress=False).run()
+    moved, mission = tmp_path / "elsewhere" / "run", tmp_path / "elsewhere" / "train_small.yaml"
+    shutil.copytree(first, moved)
+    shutil.copy(MISSION, mission)
+    done = evolve(str(mission), "--out", str(moved), "--iterations", "4", "--resume", "--quiet")
+    assert done.returncode == 0, done.stderr
+    rows = [json.loads(line) for line in (moved / "metrics.jsonl").read_text().splitlines()]
+    assert untimed(rows) == untimed(reference)
+
+
+def test_resuming_on_an_edited_mission_is_refused_and_names_the_line(reference_run, tmp_path):
+    """Same settings, same path, other content: resuming would mix two missions in one run."""
+    first = tmp_path / "run"
+    mission = tmp_path / "train_small.yaml"
+    shutil.copy(MISSION, mission)
+    Trainer(config(first, mission=str(mission), iterations=2), progress=False).run()
+    text = mission.read_text()
+    assert "  duration: 10\n" in text
+    mission.write_text(text.replace("  duration: 10\n", "  duration: 8\n"))
+    done = evolve(str(mission), "--out", str(first), "--iterations", "4", "--resume", "--quiet")
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert "was trained on another mission" in done.stderr
+    assert "reads 'duration: 10.0', the mission now gives 'duration: 8.0'" in done.stderr, done.stderr
+    assert len((first / "metrics.jsonl").read_text().splitlines()) == 2  # nothing trained on the edited one
 
 
 def test_results_do_not_depend_on_the_worker_count(reference_run, tmp_path):

@@ -138,7 +138,7 @@ class Coevolver:
         self.layouts = {t: policy_layout(self.sim, info.name) for t, info in pairs}
         # The noise key of a team is its index in the mission, so it does not depend on the policies' order.
         self.team_index = {t: [s.name for s in self.mission.teams].index(t) for t in self.teams}
-        prepare_folder(self.folder, self.config, resume)
+        prepare_folder(self.folder, self.config, resume, self.mission)
         self.optimizers = {}
         for t in self.teams:
             try:

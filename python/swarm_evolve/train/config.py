@@ -55,8 +55,10 @@ class TrainConfig:
     deadline: float = 0.0           # ray: seconds after which an iteration goes on without stragglers; 0: never
 
     # Keys that may differ between a run and its resumption without making it a different run: the test
-    # cadence changes which means are tested (and so best.npz), never the optimizer's path.
-    RESUMABLE = ("iterations", "workers", "out", "test_every", "backend", "address", "deadline")
+    # cadence changes which means are tested (and so best.npz), never the optimizer's path. The mission's
+    # path may change (a run folder moved or cloned elsewhere); its content may not, which resuming checks
+    # against the run folder's mission.yaml (train/loop.py, prepare_folder).
+    RESUMABLE = ("iterations", "workers", "out", "mission", "test_every", "backend", "address", "deadline")
 
     def identity(self) -> dict:
         """What makes two runs the same run."""

@@ -16,7 +16,7 @@ from swarm_evolve.evaluate import (EpisodeJob, Evaluator, ExplicitMember, episod
                             population_distribution, population_jobs, test_seeds)
 from swarm_evolve.layout import Layout, mission_layout, policy_layout
 from swarm_evolve.layout.files import load_member, save_member
-from swarm_evolve.mission import load_mission
+from swarm_evolve.mission import MissionSpec, load_mission
 from swarm_evolve.mission.dump import content_hash, dump_yaml
 from swarm_evolve.sim import PolicyInfo, Simulator
 from swarm_evolve.train import run_folder as rf
@@ -129,8 +129,9 @@ def _choose_policy(sim: Simulator, config: TrainConfig) -> tuple[PolicyInfo, str
     return info, team
 
 
-def prepare_folder(folder: Path, config: TrainConfig, resume: bool) -> None:
-    """Checks that `folder` holds this run (to resume) or nothing yet. Temporary files of a write a kill
+def prepare_folder(folder: Path, config: TrainConfig, resume: bool, mission: MissionSpec) -> None:
+    """Checks that `folder` holds this run (to resume) or nothing yet: the same settings but the resumable
+    ones, and the same mission content (wherever its file is now). Temporary files of a write a kill
     interrupted do not count: a folder holding only those (or nothing) is a run killed before it wrote its
     config, so `--resume` starts it."""
     config_path = folder / rf.CONFIG
@@ -146,8 +147,9 @@ def prepare_folder(folder: Path, config: TrainConfig, resume: bool) -> None:
             changes = "; ".join(f"{k}: {stored_identity.get(k)!r} there, {config.identity().get(k)!r} now"
                                 for k in differing)
             raise TrainError(f"{folder} already holds a different run (it differs in: {changes}); only "
-                             f"{', '.join(k for k in TrainConfig.RESUMABLE if k != 'out')} may change when "
-                             f"resuming; drop the others or choose another --out")
+                             f"{', '.join(k for k in TrainConfig.RESUMABLE if k not in ('out', 'mission'))} "
+                             f"may change when resuming; drop the others or choose another --out")
+        check_same_mission(folder, config, mission)
         if not resume:
             raise TrainError(f"{folder} already holds this run; pass --resume to continue it")
     elif not folder.exists():
@@ -160,6 +162,26 @@ def prepare_folder(folder: Path, config: TrainConfig, resume: bool) -> None:
         raise TrainError(f"{folder} {what}; choose another --out")
 
 
+def check_same_mission(folder: Path, config: TrainConfig, mission: MissionSpec) -> None:
+    """The run in `folder` was trained on the mission (overrides applied) that `config` names now, as its
+    mission.yaml records it. A run killed before writing mission.yaml has nothing to compare."""
+    stored_path = folder / rf.MISSION
+    try:
+        stored = stored_path.read_text().splitlines()
+    except FileNotFoundError:
+        return
+    except (OSError, UnicodeDecodeError) as error:
+        raise TrainError(f"{stored_path} is unreadable ({error}); start the run again in another --out") from None
+    now = dump_yaml(mission).splitlines()
+    if stored != now:
+        line = next((i for i, (a, b) in enumerate(zip(stored, now)) if a != b), min(len(stored), len(now)))
+        there = stored[line].strip() if line < len(stored) else "(end of file)"
+        here = now[line].strip() if line < len(now) else "(end of file)"
+        raise TrainError(f"{folder} was trained on another mission than {config.mission} with its overrides: "
+                         f"its {rf.MISSION} line {line + 1} reads '{there}', the mission now gives '{here}'; "
+                         f"resume it with the mission it was trained on, or choose another --out")
+
+
 class Trainer:
     def __init__(self, config: TrainConfig, resume: bool = False, progress: bool = True, runner=None,
                  tensorboard: bool = False):
@@ -168,7 +190,7 @@ class Trainer:
         self.mission = load_mission(config.mission, list(config.overrides))
         self.sim = Simulator(self.mission)
         self.target = choose_target(self.sim, config)
-        prepare_folder(self.folder, config, resume)
+        prepare_folder(self.folder, config, resume, self.mission)
         if config.init and self.target.network is None:  # a member file; PolicyError naming both layouts
             x0 = load_member(config.init, self.target.layout)
         elif config.init:  # PolicyError, naming both shapes, when the file does not fit the mission
