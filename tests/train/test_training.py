@@ -119,7 +119,7 @@ def test_resuming_on_an_edited_mission_is_refused_and_names_the_line(reference_r
     done = evolve(str(mission), "--out", str(first), "--iterations", "4", "--resume", "--quiet")
     assert done.returncode == 2 and "Traceback" not in done.stderr
     assert "was trained on another mission" in done.stderr
-    assert "reads 'duration: 10.0', the mission now gives 'duration: 8.0'" in done.stderr, done.stderr
+    assert "'duration: 10.0' there, 'duration: 8.0' now" in done.stderr, done.stderr
     assert len((first / "metrics.jsonl").read_text().splitlines()) == 2  # nothing trained on the edited one
 
 

@@ -16,6 +16,7 @@ from swarm_evolve.evaluate import (EpisodeJob, Evaluator, ExplicitMember, episod
                             population_distribution, population_jobs, test_seeds)
 from swarm_evolve.layout import Layout, mission_layout, policy_layout
 from swarm_evolve.layout.files import load_member, save_member
+from swarm_evolve.errors import MissionError
 from swarm_evolve.mission import MissionSpec, load_mission
 from swarm_evolve.mission.dump import content_hash, dump_yaml
 from swarm_evolve.sim import PolicyInfo, Simulator
@@ -164,22 +165,24 @@ def prepare_folder(folder: Path, config: TrainConfig, resume: bool, mission: Mis
 
 def check_same_mission(folder: Path, config: TrainConfig, mission: MissionSpec) -> None:
     """The run in `folder` was trained on the mission (overrides applied) that `config` names now, as its
-    mission.yaml records it. A run killed before writing mission.yaml has nothing to compare."""
+    mission.yaml records it. The record is read by today's schema before comparing, so a field added since
+    (at its default) is no difference. A run killed before writing mission.yaml has nothing to compare."""
     stored_path = folder / rf.MISSION
-    try:
-        stored = stored_path.read_text().splitlines()
-    except FileNotFoundError:
+    if not stored_path.exists():
         return
-    except (OSError, UnicodeDecodeError) as error:
-        raise TrainError(f"{stored_path} is unreadable ({error}); start the run again in another --out") from None
+    try:
+        stored = dump_yaml(load_mission(stored_path)).splitlines()
+    except MissionError as error:
+        raise TrainError(f"the run's record of its mission cannot be read: {error}; start the run again in "
+                         f"another --out") from None
     now = dump_yaml(mission).splitlines()
     if stored != now:
         line = next((i for i, (a, b) in enumerate(zip(stored, now)) if a != b), min(len(stored), len(now)))
-        there = stored[line].strip() if line < len(stored) else "(end of file)"
-        here = now[line].strip() if line < len(now) else "(end of file)"
-        raise TrainError(f"{folder} was trained on another mission than {config.mission} with its overrides: "
-                         f"its {rf.MISSION} line {line + 1} reads '{there}', the mission now gives '{here}'; "
-                         f"resume it with the mission it was trained on, or choose another --out")
+        there = stored[line].strip() if line < len(stored) else "(nothing)"
+        here = now[line].strip() if line < len(now) else "(nothing)"
+        raise TrainError(f"{folder} was trained on another mission than {config.mission} with its overrides "
+                         f"(its {rf.MISSION}): '{there}' there, '{here}' now; resume it with the mission it "
+                         f"was trained on, or choose another --out")
 
 
 class Trainer:
