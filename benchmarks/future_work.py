@@ -16,7 +16,7 @@ Each run is a swarm-evolve run folder OUT/future/ARM-seedS, resumed when it exis
 interrupted study continues; with --step K all runs advance K iterations at a time. Writes
 OUT/future/table.md (final test medians of the mean on each run seed's held-out test seeds, never used in
 training, with a bootstrap 95 % interval of the mean over seeds) and OUT/future/curves.png (learning.py's
-Fig. 4 layout).
+Fig. 4 layout), with a second table of each run's final mean on --final-episodes (100) held-out episodes.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ from pathlib import Path
 
 import yaml
 
-from learning import final_test, train, untrained, write_results
+from learning import final_test, train, untrained, wide_evaluation, write_results
 
 BASE_MISSION = Path(__file__).resolve().parents[1] / "missions" / "base_attack_small.yaml"
 # The autopilot's proportional gains, searched within [1/4, 4] of their defaults.
@@ -88,7 +88,11 @@ def main() -> None:
     parser.add_argument("--step", type=int, help="advance all runs together, K iterations at a time")
     parser.add_argument("--arms", nargs="+", help="only these arms (default: all)")
     parser.add_argument("--out", default="runs/learning")
+    parser.add_argument("--final-episodes", type=int, default=100,
+                        help="held-out episodes per run seed for the final means' table (0: none)")
     args = parser.parse_args()
+    if args.final_episodes < 0:
+        parser.error(f"--final-episodes must be at least 0, got {args.final_episodes}")
     for name in ("population", "iterations", "seeds", "test_every", "test_episodes", "workers"):
         if getattr(args, name) < 1:
             parser.error(f"--{name.replace('_', '-')} must be at least 1, got {getattr(args, name)}")
@@ -117,8 +121,10 @@ def main() -> None:
               f"{args.population}, {args.iterations} iterations, {args.seeds} run seed(s) per arm, "
               f"{args.test_episodes} held-out test episodes per seed; gains {', '.join(GAINS)} in "
               f"[{GAIN_RANGE[0]:g}, {GAIN_RANGE[1]:g}] x default")
+    wide = (wide_evaluation(out, str(mission), runs, args.seeds, args.final_episodes, args.workers)
+            if args.final_episodes else None)
     print(write_results(out, header, baseline, runs,
-                        f"issue #15 on base_attack_small: N {args.population}, {args.seeds} seed(s) per arm"))
+                        f"issue #15 on base_attack_small: N {args.population}, {args.seeds} seed(s) per arm", wide))
 
 
 if __name__ == "__main__":

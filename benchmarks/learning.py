@@ -12,22 +12,28 @@ Writes OUT/STUDY/curves.png in the paper's Fig. 4 layout (top: the perturbed mem
 the 25-75 % band; bottom: test scores of the mean; left x in iterations, right in episodes; one colour per
 algorithm, each line the median over seeds) and OUT/STUDY/table.md: the final test median of the mean per
 seed, on the run seed's held-out test seeds (never used in training), with a bootstrap 95 % interval of
-the mean over seeds, beside the untrained policy on the same seeds.
+the mean over seeds, beside the untrained policy on the same seeds; and the same for each run's final mean
+over --final-episodes (100) held-out episodes of the same stream, where 10 test episodes (a base hit is
+worth 50) cannot rank the arms.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 from pathlib import Path
 
 import numpy as np
 
+from swarm_evolve import policy as policy_files
 from swarm_evolve.evaluate import EpisodeJob, ExplicitMember, LocalPool, test_seeds
 from swarm_evolve.layout import policy_layout
+from swarm_evolve.layout.files import load_member
 from swarm_evolve.mission import load_mission
 from swarm_evolve.optim import OPTIMIZERS
 from swarm_evolve.sim import Simulator
 from swarm_evolve.train import TrainConfig, Trainer
+from swarm_evolve.train.loop import choose_target
 from swarm_evolve.train.plot import read_run
 
 STUDIES = {
@@ -69,6 +75,32 @@ def untrained(mission: str, seed: int, episodes: int, workers: int) -> float:
         return float(np.median(pool.evaluate([job])[0].scores[team]))
 
 
+def held_out(folder: Path, seed: int, episodes: int, workers: int) -> list[float]:
+    """Scores of a run's final mean (its latest.npz, whole layout) on the first `episodes` test seeds of run
+    seed `seed`: the stream its test points draw from, which training never uses, but wider than their 10
+    episodes, so that where the runs ended is compared on more than a few base hits."""
+    stored = json.loads((folder / "config.json").read_text())
+    config = TrainConfig(mission=str(folder / "mission.yaml"), out=str(folder), policy=stored.get("policy", ""),
+                         team=stored.get("team", ""))
+    sim = Simulator(load_mission(config.mission))  # the run's own record, overrides applied
+    target = choose_target(sim, config)
+    latest = folder / "latest.npz"
+    vector = policy_files.load(latest).params if target.network is not None else load_member(latest, target.layout)
+    with LocalPool({target.team: target.layout}, workers) as pool:
+        job = EpisodeJob(0, target.team, ExplicitMember(np.asarray(vector, dtype=np.float64)),
+                         tuple(test_seeds(seed, episodes)))
+        return [float(x) for x in pool.evaluate([job])[0].scores[target.team]]
+
+
+def wide_evaluation(out: Path, mission: str, arms, seeds: int, episodes: int, workers: int):
+    """write_results' `wide`: the untrained network and every run's final mean on `episodes` held-out test
+    episodes of each run seed, as medians per seed (OUT/ARM-seedS are the runs)."""
+    untrained_medians = [untrained(mission, s, episodes, workers) for s in range(seeds)]
+    medians = {arm: [float(np.median(held_out(out / f"{arm}-seed{s}", s, episodes, workers))) for s in range(seeds)]
+               for arm in arms}
+    return episodes, untrained_medians, medians
+
+
 def bootstrap_ci(values, resamples: int = 10_000, seed: int = 0) -> tuple[float, float]:
     """Percentile bootstrap 95 % interval of the mean over seeds (crude with 3 seeds; stated as such)."""
     values = np.asarray(values, dtype=np.float64)
@@ -103,13 +135,21 @@ def progress_table(runs: dict[str, list[list[dict]]]) -> list[str]:
     return lines
 
 
-def write_results(out: Path, header: str, baseline: list[float], runs: dict[str, list[list[dict]]], title: str) -> str:
+def write_results(out: Path, header: str, baseline: list[float], runs: dict[str, list[list[dict]]], title: str,
+                  wide: tuple[int, list[float], dict[str, list[float]]] | None = None) -> str:
     """Writes a study's OUT/table.md (the header line, each arm's final test medians with the bootstrap
-    interval of their mean, then the test median at each test point) and OUT/curves.png; returns the table."""
+    interval of their mean, the same over `wide` = (episodes, untrained, arms' medians) held-out episodes
+    when given, then the test median at each test point) and OUT/curves.png; returns the table."""
     lines = [header, "", "| arm | final test median per seed | mean | bootstrap 95 % CI of the mean |",
              "|---|---|---|---|", table_row("untrained", baseline)]
     lines += [table_row(f"{arm} ({seeds[0][-1]['episodes']} episodes)", [final_test(r) for r in seeds])
               for arm, seeds in runs.items()]
+    if wide is not None:
+        episodes, untrained_medians, medians = wide
+        lines += ["", f"The final mean of each run on {episodes} held-out test episodes of its run seed (median "
+                  f"per seed):", "", "| arm | median per seed | mean | bootstrap 95 % CI of the mean |",
+                  "|---|---|---|---|", table_row("untrained", untrained_medians)]
+        lines += [table_row(arm, values) for arm, values in medians.items()]
     lines += ["", "Test median of the mean at each test point, per seed:", "", *progress_table(runs)]
     table = "\n".join(lines)
     (out / "table.md").write_text(table + "\n")
@@ -170,8 +210,12 @@ def main() -> None:
     parser.add_argument("--arms", nargs="+", choices=sorted({arm_name(a, m) for st in STUDIES.values() for a, m in st["arms"]}),
                         help="only these arms of the study")
     parser.add_argument("--step", type=int, help="advance all runs together, K iterations at a time")
+    parser.add_argument("--final-episodes", type=int, default=100,
+                        help="held-out episodes per run seed for the final means' table (0: none)")
     args = parser.parse_args()
     study = STUDIES[args.study]
+    if args.final_episodes < 0:
+        parser.error(f"--final-episodes must be at least 0, got {args.final_episodes}")
     if args.step is not None and args.step < 1:
         parser.error(f"--step must be at least 1, got {args.step}")
     missing = set(args.arms or ()) - {arm_name(a, m) for a, m in study["arms"]}
@@ -205,7 +249,10 @@ def main() -> None:
                          f"lr {pinned.get(a, {}).get('lr', OPTIMIZERS[a].DEFAULTS['lr']):g}" for a in dict(arms))
     header = (f"{mission}: N {population}, {iterations} iterations, {n_seeds} run seed(s) per arm, "
               f"{args.test_episodes} held-out test episodes per seed; defaults: {settings}")
-    print(write_results(out, header, baseline, runs, f"{Path(mission).stem}: N {population}, {n_seeds} seed(s) per arm"))
+    wide = (wide_evaluation(out, mission, runs, n_seeds, args.final_episodes, args.workers)
+            if args.final_episodes else None)
+    print(write_results(out, header, baseline, runs, f"{Path(mission).stem}: N {population}, {n_seeds} seed(s) per arm",
+                        wide))
 
 
 if __name__ == "__main__":
