@@ -165,8 +165,8 @@ def plot(runs: dict[str, list[list[dict]]], out: Path, title: str) -> Path:
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharey="row", constrained_layout=True)
-    for arm, seeds in runs.items():
-        colour = COLOURS.get(arm.split("-")[0], None)
+    for k, (arm, seeds) in enumerate(runs.items()):
+        colour = COLOURS.get(arm.split("-")[0], f"C{k}")  # line and band alike; an arm of no algorithm by order
         style = "-" if "-m" not in arm else "--"
         n = min(len(rows) for rows in seeds)
         for col, xkey in enumerate(("iteration", "episodes")):
