@@ -67,12 +67,16 @@ def final_test(rows: list[dict]) -> float:
 
 def untrained(mission: str, seed: int, episodes: int, workers: int) -> float:
     """Test median of the network's seeded initialisation on run seed `seed`'s test seeds."""
+    return float(np.median(untrained_scores(mission, seed, episodes, workers)))
+
+
+def untrained_scores(mission: str, seed: int, episodes: int, workers: int) -> list[float]:
     sim = Simulator(load_mission(mission))
     (name, info), = list(sim.policies.items())[:1]
     team, layout = info.teams[0], policy_layout(sim, name)
     with LocalPool({team: layout}, workers) as pool:
         job = EpisodeJob(0, team, ExplicitMember(layout.initial()), tuple(test_seeds(seed, episodes)))
-        return float(np.median(pool.evaluate([job])[0].scores[team]))
+        return [float(x) for x in pool.evaluate([job])[0].scores[team]]
 
 
 def held_out(folder: Path, seed: int, episodes: int, workers: int) -> list[float]:
@@ -93,12 +97,19 @@ def held_out(folder: Path, seed: int, episodes: int, workers: int) -> list[float
 
 
 def wide_evaluation(out: Path, mission: str, arms, seeds: int, episodes: int, workers: int):
-    """write_results' `wide`: the untrained network and every run's final mean on `episodes` held-out test
-    episodes of each run seed, as medians per seed (OUT/ARM-seedS are the runs)."""
-    untrained_medians = [untrained(mission, s, episodes, workers) for s in range(seeds)]
-    medians = {arm: [float(np.median(held_out(out / f"{arm}-seed{s}", s, episodes, workers))) for s in range(seeds)]
-               for arm in arms}
-    return episodes, untrained_medians, medians
+    """write_results' `wide`: (episodes, {arm: each seed's scores}) of the untrained network and of every
+    run's final mean on `episodes` held-out test episodes of each run seed (OUT/ARM-seedS are the runs)."""
+    scores = {"untrained": [untrained_scores(mission, s, episodes, workers) for s in range(seeds)]}
+    scores |= {arm: [held_out(out / f"{arm}-seed{s}", s, episodes, workers) for s in range(seeds)] for arm in arms}
+    return episodes, scores
+
+
+def median_ci(values, resamples: int = 10_000, seed: int = 0) -> tuple[float, float]:
+    """Percentile bootstrap 95 % interval of the median over episodes."""
+    values = np.asarray(values, dtype=np.float64)
+    rng = np.random.default_rng(seed)
+    medians = np.median(values[rng.integers(0, values.size, size=(resamples, values.size))], axis=1)
+    return float(np.percentile(medians, 2.5)), float(np.percentile(medians, 97.5))
 
 
 def bootstrap_ci(values, resamples: int = 10_000, seed: int = 0) -> tuple[float, float]:
@@ -136,20 +147,28 @@ def progress_table(runs: dict[str, list[list[dict]]]) -> list[str]:
 
 
 def write_results(out: Path, header: str, baseline: list[float], runs: dict[str, list[list[dict]]], title: str,
-                  wide: tuple[int, list[float], dict[str, list[float]]] | None = None) -> str:
+                  wide: tuple[int, dict[str, list[list[float]]]] | None = None) -> str:
     """Writes a study's OUT/table.md (the header line, each arm's final test medians with the bootstrap
-    interval of their mean, the same over `wide` = (episodes, untrained, arms' medians) held-out episodes
-    when given, then the test median at each test point) and OUT/curves.png; returns the table."""
+    interval of their mean, the final means over `wide` = (episodes, {arm: each seed's scores}) held-out
+    episodes when given, then the test median at each test point) and OUT/curves.png; returns the table."""
     lines = [header, "", "| arm | final test median per seed | mean | bootstrap 95 % CI of the mean |",
              "|---|---|---|---|", table_row("untrained", baseline)]
     lines += [table_row(f"{arm} ({seeds[0][-1]['episodes']} episodes)", [final_test(r) for r in seeds])
               for arm, seeds in runs.items()]
     if wide is not None:
-        episodes, untrained_medians, medians = wide
-        lines += ["", f"The final mean of each run on {episodes} held-out test episodes of its run seed (median "
-                  f"per seed):", "", "| arm | median per seed | mean | bootstrap 95 % CI of the mean |",
-                  "|---|---|---|---|", table_row("untrained", untrained_medians)]
-        lines += [table_row(arm, values) for arm, values in medians.items()]
+        episodes, scores = wide
+        lines += ["", f"The final mean of each run on {episodes} held-out test episodes of its run seed: the median "
+                  f"per seed, with the bootstrap 95 % interval of their mean over seeds; then all the arm's "
+                  f"episodes pooled, their median with quartiles, and a bootstrap 95 % interval of that median "
+                  f"(resampling episodes):", "",
+                  "| arm | median per seed | mean | bootstrap 95 % CI of the mean | pooled median (quartiles) "
+                  "| bootstrap 95 % CI of the pooled median |", "|---|---|---|---|---|---|"]
+        for arm, per_seed in scores.items():
+            pooled = np.concatenate(per_seed)
+            q25, q50, q75 = np.percentile(pooled, [25, 50, 75])
+            low, high = median_ci(pooled)
+            lines.append(table_row(arm, [float(np.median(v)) for v in per_seed])
+                         + f" {q50:.2f} ({q25:.2f} to {q75:.2f}) | {low:.2f} to {high:.2f} |")
     lines += ["", "Test median of the mean at each test point, per seed:", "", *progress_table(runs)]
     table = "\n".join(lines)
     (out / "table.md").write_text(table + "\n")
