@@ -73,9 +73,15 @@ def untrained(mission: str, seed: int, episodes: int, workers: int) -> float:
 def untrained_scores(mission: str, seed: int, episodes: int, workers: int) -> list[float]:
     sim = Simulator(load_mission(mission))
     (name, info), = list(sim.policies.items())[:1]
-    team, layout = info.teams[0], policy_layout(sim, name)
+    layout = policy_layout(sim, name)
+    return test_scores(info.teams[0], layout, layout.initial(), seed, episodes, workers)
+
+
+def test_scores(team: str, layout, vector, seed: int, episodes: int, workers: int) -> list[float]:
+    """`team`'s scores with member `vector` of `layout` on the first `episodes` test seeds of run seed `seed`."""
     with LocalPool({team: layout}, workers) as pool:
-        job = EpisodeJob(0, team, ExplicitMember(layout.initial()), tuple(test_seeds(seed, episodes)))
+        job = EpisodeJob(0, team, ExplicitMember(np.asarray(vector, dtype=np.float64)),
+                         tuple(test_seeds(seed, episodes)))
         return [float(x) for x in pool.evaluate([job])[0].scores[team]]
 
 
@@ -90,10 +96,7 @@ def held_out(folder: Path, seed: int, episodes: int, workers: int) -> list[float
     target = choose_target(sim, config)
     latest = folder / "latest.npz"
     vector = policy_files.load(latest).params if target.network is not None else load_member(latest, target.layout)
-    with LocalPool({target.team: target.layout}, workers) as pool:
-        job = EpisodeJob(0, target.team, ExplicitMember(np.asarray(vector, dtype=np.float64)),
-                         tuple(test_seeds(seed, episodes)))
-        return [float(x) for x in pool.evaluate([job])[0].scores[target.team]]
+    return test_scores(target.team, target.layout, vector, seed, episodes, workers)
 
 
 def wide_evaluation(out: Path, mission: str, arms, seeds: int, episodes: int, workers: int):
@@ -104,20 +107,13 @@ def wide_evaluation(out: Path, mission: str, arms, seeds: int, episodes: int, wo
     return episodes, scores
 
 
-def median_ci(values, resamples: int = 10_000, seed: int = 0) -> tuple[float, float]:
-    """Percentile bootstrap 95 % interval of the median over episodes."""
+def bootstrap_ci(values, statistic=np.mean, resamples: int = 10_000, seed: int = 0) -> tuple[float, float]:
+    """Percentile bootstrap 95 % interval of `statistic` (the mean over seeds, crude with 3 seeds and stated
+    as such; or the median over episodes)."""
     values = np.asarray(values, dtype=np.float64)
     rng = np.random.default_rng(seed)
-    medians = np.median(values[rng.integers(0, values.size, size=(resamples, values.size))], axis=1)
-    return float(np.percentile(medians, 2.5)), float(np.percentile(medians, 97.5))
-
-
-def bootstrap_ci(values, resamples: int = 10_000, seed: int = 0) -> tuple[float, float]:
-    """Percentile bootstrap 95 % interval of the mean over seeds (crude with 3 seeds; stated as such)."""
-    values = np.asarray(values, dtype=np.float64)
-    rng = np.random.default_rng(seed)
-    means = values[rng.integers(0, values.size, size=(resamples, values.size))].mean(axis=1)
-    return float(np.percentile(means, 2.5)), float(np.percentile(means, 97.5))
+    resampled = statistic(values[rng.integers(0, values.size, size=(resamples, values.size))], axis=1)
+    return float(np.percentile(resampled, 2.5)), float(np.percentile(resampled, 97.5))
 
 
 def table_row(label: str, values: list[float]) -> str:
@@ -166,7 +162,7 @@ def write_results(out: Path, header: str, baseline: list[float], runs: dict[str,
         for arm, per_seed in scores.items():
             pooled = np.concatenate(per_seed)
             q25, q50, q75 = np.percentile(pooled, [25, 50, 75])
-            low, high = median_ci(pooled)
+            low, high = bootstrap_ci(pooled, np.median)
             lines.append(table_row(arm, [float(np.median(v)) for v in per_seed])
                          + f" {q50:.2f} ({q25:.2f} to {q75:.2f}) | {low:.2f} to {high:.2f} |")
     lines += ["", "Test median of the mean at each test point, per seed:", "", *progress_table(runs)]

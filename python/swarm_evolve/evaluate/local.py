@@ -3,8 +3,9 @@
 Workers (spawned, so nothing of the parent's state leaks in) compile the mission once. Per call the
 sides' distributions are written once into shared memory; a job then carries only its seeds and, for a
 seeded member, (noise seed, sign). Jobs travel in chunks (evaluate/chunks.py), so a worker's rollout
-batches several episodes. A worker that dies takes its pool with it (concurrent.futures reports BrokenProcessPool): the pool is
-rebuilt and the unfinished chunks run again, so a lost episode never fails an iteration.
+batches several episodes. A worker that dies takes its pool with it (concurrent.futures reports
+BrokenProcessPool): the pool is rebuilt and the unfinished chunks run again, so a lost episode never fails
+an iteration.
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from swarm_evolve.evaluate.chunks import guided_chunks
 from swarm_evolve.evaluate.context import ROLLOUT_BATCH, check_jobs, rollout
 from swarm_evolve.evaluate.jobs import Distribution, EpisodeJob, SampleResult
 from swarm_evolve.layout import Layout
+
 
 def tracked_segment(size: int) -> shared_memory.SharedMemory:
     """A new shared-memory segment that the resource tracker knows before it exists.
