@@ -12,6 +12,8 @@
 #include "convert.h"
 #include "engine/mlp.h"
 #include "swarm/engine.h"
+#include "swarm/registry.h"
+#include "swarm/tuning.h"
 
 namespace py = pybind11;
 
@@ -65,6 +67,22 @@ class WeightIds {
  private:
   std::vector<std::pair<const float*, uint64_t>> seen_;
 };
+
+std::vector<TunedParam> tuned_params(const std::vector<Gain>& gains) {
+  std::vector<TunedParam> out;
+  for (const auto& [entity, slot, name, value] : gains) {
+    TunedParam p{entity, PluginKind::Motion, name, value};
+    bool known = false;
+    for (PluginKind kind : {PluginKind::Motion, PluginKind::Controller, PluginKind::Autonomy, PluginKind::Safety,
+                            PluginKind::Weapon})
+      if (slot == plugin_kind_name(kind)) p.slot = kind, known = true;
+    if (!known)
+      throw std::invalid_argument("entities[" + std::to_string(entity) + "]." + slot + "." + name + ": '" + slot +
+                                  "' is not a plugin slot (controller, autonomy, safety, weapon)");
+    out.push_back(std::move(p));
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -166,6 +184,8 @@ void DataHandle::reset_policies() {
   }
 }
 
+void DataHandle::set_gains(const std::vector<Gain>& gains) { set_tuned_params(*model, data, tuned_params(gains)); }
+
 void DataHandle::reset(uint64_t seed) { swarm::reset(*model, data, seed); }
 
 // Observing an ended episode is allowed (it changes no state the episode's result depends on): an RL
@@ -217,12 +237,18 @@ py::dict summary(const Model& m, const Data& d) {
 
 RolloutHandle::RolloutHandle(const ModelHandle& m) : model(m.model) {}
 
-py::list RolloutHandle::run(const std::vector<uint64_t>& seeds, const py::list& members, bool record) {
+py::list RolloutHandle::run(const std::vector<uint64_t>& seeds, const py::list& members, bool record,
+                            const std::vector<std::vector<Gain>>& gains) {
   const Model& m = *model;
   const size_t count = seeds.size();
   if (members.size() != count)
     throw std::invalid_argument(std::to_string(members.size()) + " members for " + std::to_string(count) + " seeds");
+  if (!gains.empty() && gains.size() != count)
+    throw std::invalid_argument(std::to_string(gains.size()) + " gain lists for " + std::to_string(count) + " seeds");
   while (episodes_.size() < count) episodes_.push_back(std::make_unique<Data>(make_data(m)));
+  // Every episode's plugins: the Model's, or rebuilt with its gains.
+  for (size_t e = 0; e < count; ++e)
+    set_tuned_params(m, *episodes_[e], gains.empty() ? std::vector<TunedParam>{} : tuned_params(gains[e]));
   // Every episode's parameters: the given ones, else the network's seeded initial ones.
   std::vector<WeightIds> ids(m.policy_nets.size());
   std::vector<FloatArray> held;  // keeps the given arrays alive while their contents are compared
@@ -290,6 +316,8 @@ void bind_model(py::module_& m) {
       .def(py::init<const ModelHandle&>(), py::arg("model"), py::keep_alive<1, 2>())
       .def("set_policy", &DataHandle::set_policy, py::arg("name"), py::arg("params"))
       .def("reset_policies", &DataHandle::reset_policies)
+      .def("set_gains", &DataHandle::set_gains, py::arg("gains"),
+           "[(entity, slot, parameter, value)]: this episode's tunable plugin parameters; [] runs the Model's")
       .def("reset", &DataHandle::reset, py::arg("seed"))
       .def("step_observe", &DataHandle::step_observe)
       .def("step_advance", &DataHandle::step_advance)
@@ -342,7 +370,8 @@ void bind_model(py::module_& m) {
 
   py::class_<RolloutHandle>(m, "Rollout", "Many episodes of one model in lockstep, batched per network.")
       .def(py::init<const ModelHandle&>(), py::arg("model"), py::keep_alive<1, 2>())
-      .def("run", &RolloutHandle::run, py::arg("seeds"), py::arg("members"), py::arg("record") = false);
+      .def("run", &RolloutHandle::run, py::arg("seeds"), py::arg("members"), py::arg("record") = false,
+           py::arg("gains") = std::vector<std::vector<Gain>>{});
 }
 
 py::array DataHandle::columns3(py::handle self, int which) const {

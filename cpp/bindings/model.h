@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <pybind11/numpy.h>
@@ -12,6 +13,10 @@
 #include "swarm/model.h"
 
 namespace swarm::bindings {
+
+// One tuned plugin parameter as Python gives it: (entity, slot, parameter, value), e.g.
+// (0, "controller", "heading_kp", 1.4) for entities[0].controller.heading_kp.
+using Gain = std::tuple<int, std::string, std::string, double>;
 
 struct ModelHandle {
   std::shared_ptr<const Model> model;
@@ -32,6 +37,7 @@ struct DataHandle {
   explicit DataHandle(const ModelHandle& model);
   void set_policy(const std::string& name, const pybind11::handle& params);
   void reset_policies();
+  void set_gains(const std::vector<Gain>& gains);
   void reset(uint64_t seed);
   void step_observe();
   void step_advance();
@@ -46,7 +52,9 @@ struct DataHandle {
 class RolloutHandle {
  public:
   explicit RolloutHandle(const ModelHandle& model);
-  pybind11::list run(const std::vector<uint64_t>& seeds, const pybind11::list& members, bool record);
+  // gains: empty, or one list per episode.
+  pybind11::list run(const std::vector<uint64_t>& seeds, const pybind11::list& members, bool record,
+                     const std::vector<std::vector<Gain>>& gains);
 
  private:
   std::shared_ptr<const Model> model;

@@ -62,6 +62,10 @@ class Data:
     def set_policy(self, name: str, params: npt.NDArray[np.float32]) -> None: ...
     def reset_policies(self) -> None:
         """Every network back to its seeded initial parameters."""
+    def set_gains(self, gains: list[tuple[int, str, str, float]]) -> None:
+        """This episode's tunable plugin parameters, [(entity, slot, parameter, value)]: those plugins are
+        rebuilt with the values for this Data alone (the Model is unchanged); [] runs the Model's again.
+        ValueError naming entities[k].slot.parameter for a value that is not tunable or out of bounds."""
     def reset(self, seed: int) -> None: ...
     def step_observe(self) -> None:
         """Sense, observations, policy forward (allowed on an ended episode: its final state)."""
@@ -89,8 +93,9 @@ class Rollout:
     """Many episodes of one model in lockstep, batched per network."""
     def __init__(self, model: Model) -> None: ...
     def run(self, seeds: list[int], members: list[dict[str, npt.NDArray[np.float32]]], record: bool = False,
-            ) -> list[dict[str, Any]]:
-        """Episode b plays members[b] on seeds[b], with the GIL released; results in order."""
+            gains: list[list[tuple[int, str, str, float]]] = ...) -> list[dict[str, Any]]:
+        """Episode b plays members[b] on seeds[b], with gains[b] as Data.set_gains takes them (none when
+        gains is empty), with the GIL released; results in order."""
 
 class _testing:
     """Test and benchmark hooks into engine internals (not API)."""

@@ -6,6 +6,7 @@ from __future__ import annotations
 import dataclasses
 import time
 import warnings
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -71,6 +72,15 @@ class PolicyInfo:
     @property
     def shape(self) -> str:
         return policy_files.layer_string(self.layers)
+
+
+def _engine_gains(gains: Mapping | None) -> list[tuple[int, str, str, float]]:
+    """{GainTarget or (entity, slot, parameter): value} as the engine takes them."""
+    out = []
+    for target, value in (gains or {}).items():
+        entity, slot, param = (target.entity, target.slot, target.param) if hasattr(target, "slot") else target
+        out.append((int(entity), str(slot), str(param), float(value)))
+    return out
 
 
 class Simulator:
@@ -192,45 +202,57 @@ class Simulator:
                           f" it may fly badly here", stacklevel=4)
 
     def run(self, seed: int | None = None, policies: dict | None = None, record: bool = False,
-            profile: bool = False) -> EpisodeResult:
+            profile: bool = False, gains: Mapping | None = None) -> EpisodeResult:
         """One episode. `seed` defaults to the mission's run.seed; `profile` times each stage of the step.
 
         `policies` maps a team name (the policy its neural entities run) or a policy name to a Policy, a flat
         float32 vector or a policy file path; networks not given run their seeded initial parameters.
+        `gains` maps a `GainTarget` or an (entity, slot, parameter) triple to the value this episode's plugin
+        runs with in place of the mission's (a tunable parameter, within its bounds; `layout.gain_values`
+        gives a member's): the episode equals one on the mission with those values written in, and the
+        compiled mission is not changed.
         """
         params = self.resolve_policies(policies)
         seed = self._seed(seed)
         self._data.reset_policies()
         for name, values in params.items():
             self._data.set_policy(name, values)
+        self._data.set_gains(_engine_gains(gains))
         start = time.perf_counter()
         raw = self._data.run(seed, record, profile)
         return self._result(seed, raw, time.perf_counter() - start)
 
-    def rollout(self, members: list[dict | None], seeds: list[int], record: bool = False) -> list[EpisodeResult]:
-        """Episode b plays `members[b]` (a `policies` mapping, as `run` takes) on `seeds[b]`, all B episodes in
-        lockstep with the GIL released. Each network runs one matrix product per layer over the live agents
-        of every episode that gives it the same parameters, with a summation order fixed per output, so
-        each result equals `run(seeds[b], members[b])` to the bit, whatever B and its batch mates.
+    def rollout(self, members: list[dict | None], seeds: list[int], record: bool = False,
+                gains: list[Mapping | None] | None = None) -> list[EpisodeResult]:
+        """Episode b plays `members[b]` (a `policies` mapping, as `run` takes) with `gains[b]` (as `run` takes
+        them; none by default) on `seeds[b]`, all B episodes in lockstep with the GIL released. Each network
+        runs one matrix product per layer over the live agents of every episode that gives it the same
+        parameters, with a summation order fixed per output, so each result equals
+        `run(seeds[b], members[b], gains=gains[b])` to the bit, whatever B and its batch mates.
         Each result's wall_time is the batch's divided by B."""
         if len(members) != len(seeds):
             raise ValueError(f"{len(members)} members for {len(seeds)} seeds")
+        if gains is not None and len(gains) != len(seeds):
+            raise ValueError(f"{len(gains)} gain mappings for {len(seeds)} seeds")
         seeds = [self._seed(s) for s in seeds]
         resolved = [self.resolve_policies(member) for member in members]
         if self._batch is None:
             self._batch = _core.Rollout(self._model)
+        engine_gains = [_engine_gains(g) for g in gains] if gains is not None else []
         start = time.perf_counter()
-        raws = self._batch.run(seeds, resolved, record)
+        raws = self._batch.run(seeds, resolved, record, engine_gains)
         wall = (time.perf_counter() - start) / max(1, len(seeds))
         return [self._result(seed, raw, wall) for seed, raw in zip(seeds, raws)]
 
-    def episode(self, seed: int | None = None, policies: dict | None = None):
-        """One episode to step from Python (`swarm_evolve.Episode`): observe, read or write, advance."""
+    def episode(self, seed: int | None = None, policies: dict | None = None, gains: Mapping | None = None):
+        """One episode to step from Python (`swarm_evolve.Episode`): observe, read or write, advance.
+        `policies` and `gains` as `run` takes them."""
         from swarm_evolve.episode import Episode
 
         data = _core.Data(self._model)
         for name, values in self.resolve_policies(policies).items():
             data.set_policy(name, values)
+        data.set_gains(_engine_gains(gains))
         data.reset(self._seed(seed))
         return Episode(self, data)
 

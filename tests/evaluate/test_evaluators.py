@@ -149,9 +149,9 @@ def test_a_task_of_many_episodes_runs_in_rollouts_of_at_most_rollout_batch(sides
 
     widths = []
 
-    def recording(sim, members, seeds):
+    def recording(sim, members, seeds, gains):
         widths.append(len(seeds))
-        return sim.rollout(members, seeds)
+        return sim.rollout(members, seeds, gains=gains)
 
     jobs = seeded_jobs(7, 5)  # 35 episodes
     batched, single = EvaluationContext(sides, recording), EvaluationContext(sides)

@@ -12,7 +12,7 @@ from swarm_evolve.evaluate import rollout
 FLAG_ENV = "SWARM_TEST_CRASH_FLAG"
 
 
-def crash_once_at(flag, sim, members, seeds):
+def crash_once_at(flag, sim, members, seeds, gains):
     if flag:
         try:
             os.remove(flag)
@@ -20,8 +20,8 @@ def crash_once_at(flag, sim, members, seeds):
             pass
         else:
             os._exit(17)
-    return rollout(sim, members, seeds)
+    return rollout(sim, members, seeds, gains)
 
 
-def crash_once(sim, members, seeds):
-    return crash_once_at(os.environ.get(FLAG_ENV), sim, members, seeds)
+def crash_once(sim, members, seeds, gains):
+    return crash_once_at(os.environ.get(FLAG_ENV), sim, members, seeds, gains)

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -99,6 +100,15 @@ struct PolicyBuffers {
 enum StageId { kStageSense, kStagePolicy, kStageAutonomy, kStageSafety, kStageControl, kStageMotion,
                kStageInteractions, kStageCount };
 
+// The per-step plugins one episode runs for one entity group: the Model's, or, where a member sets the
+// group's tunable parameters (swarm/tuning.h), plugins built with its values and owned by Data::tuned.
+struct GroupPlugins {
+  const Controller* controller = nullptr;
+  const Autonomy* autonomy = nullptr;
+  const Safety* safety = nullptr;  // may be null
+  const Weapon* weapon = nullptr;  // may be null
+};
+
 struct Data {
   double time = 0.0;
   int steps = 0;
@@ -133,8 +143,13 @@ struct Data {
   Eigen::MatrixXf policy_out;   // (model.policy_out_rows x n) the outputs of the network an agent runs
   Eigen::Matrix3Xd action;      // (3 x n) the `external` autonomy's command buffer, written from Python
   std::vector<PolicyBuffers> policy;    // (n_policy_net)
+  std::vector<GroupPlugins> plugins;    // (n_group) what the stages call, set per episode
+  std::vector<std::shared_ptr<const Plugin>> tuned;  // the entries of `plugins` that are not the Model's
 };
 
 Data make_data(const Model& model);
+
+// Every group's plugins as the Model holds them: Data::plugins before, or without, a member's gains.
+std::vector<GroupPlugins> model_plugins(const Model& model);
 
 }  // namespace swarm

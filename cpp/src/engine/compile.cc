@@ -4,6 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "engine/instantiate.h"
 #include "engine/math.h"
 #include "engine/mlp.h"
 #include "engine/observation.h"
@@ -12,16 +13,6 @@
 
 namespace swarm {
 namespace {
-
-
-// The plugin reports the interface it implements, so the downcast is checked without RTTI.
-template <typename Kind>
-std::unique_ptr<const Kind> instantiate(PluginKind kind, const PluginConfig& config) {
-  const PluginInfo& info = find_plugin(kind, config.name);
-  std::unique_ptr<Plugin> plugin = info.make(Params(config.name, info.params, config.params));
-  if (plugin->kind() != kind) throw std::logic_error("plugin '" + config.name + "' is registered under the wrong kind");
-  return std::unique_ptr<const Kind>(static_cast<Kind*>(plugin.release()));
-}
 
 Eigen::Vector3d vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 
@@ -69,6 +60,10 @@ void add_group(Model& model, const GroupConfig& g) {
   if (group.autonomy->runs_policy()) group.policy = resolve_policy(model, g.policy);
   if (!g.safety.name.empty()) group.safety = instantiate<Safety>(PluginKind::Safety, g.safety);
   if (!g.weapon.name.empty()) group.weapon = instantiate<Weapon>(PluginKind::Weapon, g.weapon);
+  group.controller_config = g.controller;
+  group.autonomy_config = g.autonomy;
+  group.safety_config = g.safety;
+  group.weapon_config = g.weapon;
 
   model.n_agent = group.end;
   model.motion_state_size = std::max(model.motion_state_size, group.motion->state_size());

@@ -35,7 +35,14 @@ Data make_data(const Model& m) {
   d.sweep.lo.assign(n, 0.0);
   d.sweep.hi.assign(n, 0.0);
   make_sense_buffers(m, d);
+  d.plugins = model_plugins(m);
   return d;
+}
+
+std::vector<GroupPlugins> model_plugins(const Model& m) {
+  std::vector<GroupPlugins> plugins;
+  for (const Group& g : m.groups) plugins.push_back({g.controller.get(), g.autonomy.get(), g.safety.get(), g.weapon.get()});
+  return plugins;
 }
 
 }  // namespace swarm

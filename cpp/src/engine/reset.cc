@@ -108,9 +108,10 @@ void reset(const Model& m, Data& d, uint64_t seed) {
       spawn(g, d, i, grid.get());
       if (grid) grid->add(d, i);
       g.motion->reset(m, d, i);
-      g.controller->reset(m, d, i);
-      g.autonomy->reset(m, d, i);
-      if (g.weapon) g.weapon->reset(m, d, i);
+      const GroupPlugins& plugins = d.plugins[gi];
+      plugins.controller->reset(m, d, i);
+      plugins.autonomy->reset(m, d, i);
+      if (plugins.weapon) plugins.weapon->reset(m, d, i);
     }
   }
   d.prev_pos = d.pos;

@@ -11,13 +11,14 @@
 namespace swarm {
 namespace {
 
+// Stages call the episode's plugins (Data::plugins), which are the Model's unless a member tuned them.
 void autonomy_stage(const Model& m, Data& d) {
-  for (const Group& g : m.groups) g.autonomy->decide(m, d, g.begin, g.end);
+  for (size_t k = 0; k < m.groups.size(); ++k) d.plugins[k].autonomy->decide(m, d, m.groups[k].begin, m.groups[k].end);
 }
 
 void safety_stage(const Model& m, Data& d) {
-  for (const Group& g : m.groups)
-    if (g.safety) g.safety->filter(m, d, g.begin, g.end);
+  for (size_t k = 0; k < m.groups.size(); ++k)
+    if (const Safety* safety = d.plugins[k].safety) safety->filter(m, d, m.groups[k].begin, m.groups[k].end);
 }
 
 void weapon_stage(const Model& m, Data& d) {
@@ -27,12 +28,13 @@ void weapon_stage(const Model& m, Data& d) {
   // Guns aim at where agents are after this step's motion, so the index built by the sense stage is
   // rebuilt here (O(n)); the next step's sense stage reuses it (refresh_grids).
   if (m.needs_sensing) refresh_grids(m, d);
-  for (const Group& g : m.groups)
-    if (g.weapon) g.weapon->fire(m, d, g.begin, g.end);
+  for (size_t k = 0; k < m.groups.size(); ++k)
+    if (const Weapon* weapon = d.plugins[k].weapon) weapon->fire(m, d, m.groups[k].begin, m.groups[k].end);
 }
 
 void controller_stage(const Model& m, Data& d) {
-  for (const Group& g : m.groups) g.controller->control(m, d, g.begin, g.end, m.dt);
+  for (size_t k = 0; k < m.groups.size(); ++k)
+    d.plugins[k].controller->control(m, d, m.groups[k].begin, m.groups[k].end, m.dt);
 }
 
 void motion_stage(const Model& m, Data& d) {

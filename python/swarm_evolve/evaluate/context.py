@@ -9,13 +9,12 @@ from __future__ import annotations
 
 import dataclasses
 import time
-from collections import OrderedDict
 from collections.abc import Mapping
 
 import numpy as np
 
 from swarm_evolve.evaluate.jobs import Distribution, EpisodeJob, ExplicitMember, SampleResult, SeededMember
-from swarm_evolve.layout import Layout, WeightBlock, with_gains
+from swarm_evolve.layout import Layout, WeightBlock
 from swarm_evolve.optim import make_member
 
 
@@ -24,20 +23,19 @@ from swarm_evolve.optim import make_member
 ROLLOUT_BATCH = 16
 
 
-def rollout(sim, members: list[dict], seeds: list[int]):
+def rollout(sim, members: list[dict], seeds: list[int], gains: list[dict]):
     """The default runner: the simulator's batched rollout. Tests pass one that crashes a worker."""
-    return sim.rollout(members, seeds)
+    return sim.rollout(members, seeds, gains=gains)
 
 
 class EvaluationContext:
-    """The sides' layouts, the distributions published for this iteration and the compiled missions.
+    """The sides' layouts, the distributions published for this iteration and the compiled mission.
 
-    Members whose gains differ from the mission's run on a recompiled mission (the Model is immutable);
-    the last `cache_size` compilations are kept, keyed by the gain values, since a population's members
-    all differ but an iteration's test evaluation and mirrored reruns repeat the centre's.
+    One compiled mission serves every member: a member's gains are written into its episodes' plugins by the
+    engine (Simulator.rollout's `gains`), so members with different gains share the Model and a batch.
     """
 
-    def __init__(self, sides: Mapping[str, Layout], runner=None, cache_size: int = 4):
+    def __init__(self, sides: Mapping[str, Layout], runner=None):
         layouts = list(sides.values())
         if not layouts or any(layout.mission != layouts[0].mission for layout in layouts):
             raise ValueError(f"sides {', '.join(sides)} compile different missions; their layouts must share one")
@@ -48,8 +46,7 @@ class EvaluationContext:
         self.mission = layouts[0].mission
         self.runner = runner or rollout
         self.distributions: dict[str, Distribution] = {}
-        self._cache_size = cache_size
-        self._simulators: OrderedDict[tuple, object] = OrderedDict()
+        self._simulator = None
 
     def vector(self, side: str, member) -> np.ndarray:
         if isinstance(member, ExplicitMember):
@@ -61,53 +58,43 @@ class EvaluationContext:
             return distribution.centre
         return make_member(distribution.centre, distribution.sigma, member.noise_seed, member.sign)
 
-    def simulator(self, gains: tuple):
-        """The mission compiled with these (target, value) gains; () is the mission itself."""
-        from swarm_evolve.sim import Simulator
+    @property
+    def simulator(self):
+        """The mission, compiled on first use."""
+        if self._simulator is None:
+            from swarm_evolve.sim import Simulator
 
-        sim = self._simulators.get(gains)
-        if sim is None:
-            sim = Simulator(with_gains(self.mission, dict(gains)) if gains else self.mission)
-            self._simulators[gains] = sim
-            if len(self._simulators) > self._cache_size:
-                self._simulators.popitem(last=False)
-        self._simulators.move_to_end(gains)
-        return sim
+            self._simulator = Simulator(self.mission)
+        return self._simulator
 
 
-def _episode_inputs(context: EvaluationContext, job: EpisodeJob) -> tuple[dict, tuple]:
-    """The job's {policy: float32 weights} for Simulator.run and its gains, from every side it fills."""
+def _episode_inputs(context: EvaluationContext, job: EpisodeJob) -> tuple[dict, dict]:
+    """The job's {policy: float32 weights} and {GainTarget: value}, from every side it fills."""
     policies, gains = {}, {}
     for side, member in ((job.side, job.member), *((o.side, o.member) for o in job.opponents)):
         layout = context.sides[side]
         vector = context.vector(side, member)
         policies.update(layout.policies(vector))
         gains.update(layout.gain_values(vector))
-    return policies, tuple(gains.items())
+    return policies, gains
 
 
 def run_jobs(context: EvaluationContext, jobs: list[EpisodeJob]) -> list[SampleResult]:
-    """Runs `jobs`, batching the episodes of jobs that share a compiled mission into rollouts of at most
-    ROLLOUT_BATCH episodes."""
+    """Runs the episodes of `jobs`, in job order, in rollouts of at most ROLLOUT_BATCH episodes."""
     inputs = [_episode_inputs(context, job) for job in jobs]
-    batches: dict[tuple, list[int]] = {}
-    for j, (_, gains) in enumerate(inputs):
-        batches.setdefault(gains, []).append(j)
-    episodes: dict[int, list] = {}
-    seconds: dict[int, float] = {}
-    for gains, members in batches.items():
-        members_per_episode = [inputs[j][0] for j in members for _ in jobs[j].seeds]
-        seeds = [seed for j in members for seed in jobs[j].seeds]
-        sim = context.simulator(gains)
-        started = time.perf_counter()
-        results = [result for b in range(0, len(seeds), ROLLOUT_BATCH)
-                   for result in context.runner(sim, members_per_episode[b : b + ROLLOUT_BATCH],
-                                                seeds[b : b + ROLLOUT_BATCH])]
-        per_episode = (time.perf_counter() - started) / max(len(seeds), 1)
-        for j in members:
-            episodes[j], results = results[: len(jobs[j].seeds)], results[len(jobs[j].seeds):]
-            seconds[j] = per_episode * len(jobs[j].seeds)
-    return [_sample_result(job, episodes[j], seconds[j]) for j, job in enumerate(jobs)]
+    members = [inputs[j][0] for j, job in enumerate(jobs) for _ in job.seeds]
+    gains = [inputs[j][1] for j, job in enumerate(jobs) for _ in job.seeds]
+    seeds = [seed for job in jobs for seed in job.seeds]
+    started = time.perf_counter()
+    results = [result for b in range(0, len(seeds), ROLLOUT_BATCH)
+               for result in context.runner(context.simulator, members[b : b + ROLLOUT_BATCH],
+                                            seeds[b : b + ROLLOUT_BATCH], gains[b : b + ROLLOUT_BATCH])]
+    per_episode = (time.perf_counter() - started) / max(len(seeds), 1)
+    out = []
+    for job in jobs:
+        episodes, results = results[: len(job.seeds)], results[len(job.seeds):]
+        out.append(_sample_result(job, episodes, per_episode * len(job.seeds)))
+    return out
 
 
 def run_job(context: EvaluationContext, job: EpisodeJob) -> SampleResult:

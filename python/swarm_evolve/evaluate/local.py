@@ -49,8 +49,8 @@ def tracked_segment(size: int) -> shared_memory.SharedMemory:
 class LocalPool:
     """Evaluates jobs on `workers` processes. `sides` maps each side's name to its layout.
 
-    `runner(sim, members, seeds) -> list[EpisodeResult]` runs a worker's batch of episodes; the default is
-    `Simulator.rollout`. It must be a picklable module-level function.
+    `runner(sim, members, seeds, gains) -> list[EpisodeResult]` runs a worker's batch of episodes; the default
+    is `Simulator.rollout`. It must be a picklable module-level function.
     """
 
     def __init__(self, sides: Mapping[str, Layout], workers: int, runner=None, max_retries: int = 3):

@@ -1,7 +1,7 @@
-"""A mission with some plugin parameters replaced: how a member's gains reach the engine.
+"""A mission with some plugin parameters replaced: the mission a member's gains describe, written out.
 
-The compiled Model is immutable, so a member whose gains differ from the mission's runs on a mission
-rebuilt with its values and compiled anew (the evaluator caches those compilations by the gains' bytes).
+Training does not need it: the engine writes a member's gains into its episodes (`Simulator.rollout`'s
+`gains`). swarm-run flies a member file on it, so that replays and dumps show the values flown.
 """
 
 from __future__ import annotations

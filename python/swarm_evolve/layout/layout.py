@@ -4,7 +4,7 @@
     blocks = layout.unflatten(vector)         # {block name: view of its slice}
     vector = layout.flatten(blocks)           # the inverse, checking names and sizes
     layout.policies(vector)                   # {compiled network: float32 weights}, as Simulator.run takes
-    layout.gain_values(vector)                # {GainTarget: physical value}, what the mission is rebuilt with
+    layout.gain_values(vector)                # {GainTarget: physical value}, as Simulator.run's gains take them
 
 Blocks sit in the vector in the order they are listed; nothing else is stored, so a layout of one weights
 block is exactly today's policy vector.
