@@ -15,12 +15,11 @@ import numpy as np
 
 from swarm_evolve import policy as policy_files
 from swarm_evolve.evaluate import test_seeds
+from swarm_evolve.evaluate.context import ROLLOUT_BATCH
 from swarm_evolve.sim import Simulator
 
 from bench_cli import run
 from learning import bootstrap_ci
-
-BATCH = 16  # episodes per rollout, as the evaluators run them (evaluate/context.py)
 
 
 def main() -> None:
@@ -37,8 +36,8 @@ def main() -> None:
     print("| policy | median score | quartiles | bootstrap 95 % CI of the median | base hits per episode "
           "| shots per episode |\n|---|---|---|---|---|---|")
     for label, member in (("untrained", None), *((path, {"blue": path}) for path in policies)):
-        results = [r for b in range(0, len(seeds), BATCH) for r in sim.rollout([member] * len(seeds[b:b + BATCH]),
-                                                                               seeds[b:b + BATCH])]
+        results = [r for b in range(0, len(seeds), ROLLOUT_BATCH)
+                   for r in sim.rollout([member] * len(seeds[b:b + ROLLOUT_BATCH]), seeds[b:b + ROLLOUT_BATCH])]
         scores = np.array([r.teams["blue"].score for r in results])
         hits = np.mean([r.teams["blue"].base_hits for r in results])
         shots = np.mean([r.teams["blue"].shots for r in results])

@@ -78,7 +78,10 @@ def _engine_gains(gains: Mapping | None) -> list[tuple[int, str, str, float]]:
     """{GainTarget or (entity, slot, parameter): value} as the engine takes them."""
     out = []
     for target, value in (gains or {}).items():
-        entity, slot, param = (target.entity, target.slot, target.param) if hasattr(target, "slot") else target
+        key = (target.entity, target.slot, target.param) if hasattr(target, "slot") else target
+        if not (isinstance(key, tuple) and len(key) == 3):
+            raise ValueError(f"gain key {target!r}: expected a GainTarget or an (entity, slot, parameter) triple")
+        entity, slot, param = key
         out.append((int(entity), str(slot), str(param), float(value)))
     return out
 

@@ -89,3 +89,9 @@ def test_a_gain_the_engine_cannot_write_is_refused_by_name(sim, gain, message):
     with pytest.raises(ValueError, match=message):
         sim.rollout([None, None], [3, 4], gains=[{}, {tuple(target): value}])
     assert sim.run(3).teams == sim.run(3, gains={}).teams  # a refused value left nothing behind
+
+
+def test_a_gain_key_that_is_not_a_target_is_refused_by_name(sim):
+    with pytest.raises(ValueError, match=r"gain key \(0, 'heading_kp'\): expected a GainTarget or an \(entity, slot, "
+                                         r"parameter\) triple"):
+        sim.run(3, gains={(0, "heading_kp"): 1.0})

@@ -18,8 +18,9 @@ std::string number(double x) {
   return out.str();
 }
 
-std::string where(int group, PluginKind slot, const std::string& name) {
-  return "entities[" + std::to_string(group) + "]." + plugin_kind_name(slot) + "." + name;
+// entities[group].slot, and .name after it when given: how messages name a plugin or one of its values.
+std::string where(int group, PluginKind slot, const std::string& name = "") {
+  return "entities[" + std::to_string(group) + "]." + plugin_kind_name(slot) + (name.empty() ? "" : "." + name);
 }
 
 const PluginConfig& config_of(const Group& g, PluginKind slot, const std::string& at) {
@@ -83,7 +84,7 @@ void set_tuned_params(const Model& m, Data& d, const std::vector<TunedParam>& pa
     const auto [group, slot] = key;
     const Group& g = m.groups[group];
     const PluginConfig config{config_of(g, slot, "").name, std::move(given)};
-    const std::string at = "entities[" + std::to_string(group) + "]." + plugin_kind_name(slot);
+    const std::string at = where(group, slot);
     GroupPlugins& out = plugins[group];
     if (slot == PluginKind::Controller) {
       std::shared_ptr<const Controller> c = build<Controller>(slot, config, at);
