@@ -56,4 +56,10 @@ if(SKBUILD)
   # The missions ship inside the package (swarm_evolve/missions) so `swarm-run base_attack` works from any
   # folder; missions/ at the top level stays their one source, the files users read and edit.
   install(DIRECTORY missions/ DESTINATION swarm_evolve/missions FILES_MATCHING PATTERN "*.xml" PATTERN "*.yaml")
+  # The commit this package was built from, so a trained policy names the code that trained it wherever
+  # the trainer runs (scikit-build-core configures on every build, so this stays current).
+  include(cpp/cmake/build_commit.cmake)
+  swarm_build_commit(SWARM_BUILD_COMMIT)
+  configure_file(cpp/cmake/build_info.py.in ${CMAKE_CURRENT_BINARY_DIR}/build_info.py @ONLY)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/build_info.py DESTINATION swarm_evolve)
 endif()

@@ -61,7 +61,8 @@ def test_version_on_every_command(name):
     done = command(name, "--version")
     assert done.returncode == 0, done.stderr
     assert done.stdout.split()[:2] == [name, importlib.metadata.version("swarm-evolve")]
-    assert "(distribution swarm-evolve, import package swarm_evolve)" in done.stdout
+    line = " ".join(done.stdout.split())  # argparse wraps the version text at the terminal's width
+    assert "(distribution swarm-evolve, import package swarm_evolve, built from commit " in line
     assert swarm_evolve.__version__ == importlib.metadata.version("swarm-evolve")
 
 

@@ -2,6 +2,7 @@
 crash recovery, errors and plots."""
 
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -226,3 +227,16 @@ def test_config_file_supplies_the_settings(tmp_path):
     assert typo.returncode == 2 and "(did you mean 'population'?)" in typo.stderr
     missing = evolve("--config", str(tmp_path / "nope.yaml"), "--quiet")
     assert missing.returncode == 2 and "cannot read the config file" in missing.stderr
+
+
+def test_policies_name_the_commit_the_package_was_built_from_wherever_training_runs(tmp_path, monkeypatch):
+    """The commit is stamped when the package is built, not read from the folder the trainer runs in: that
+    may be the user's own project, or no git checkout at all."""
+    from swarm_evolve import build_info
+
+    repo = Path(__file__).resolve().parents[2]
+    if subprocess.run(["git", "-C", str(repo), "rev-parse", "HEAD"], capture_output=True).returncode == 0:
+        assert re.fullmatch(r"[0-9a-f]{40}(\+dirty)?", build_info.COMMIT), build_info.COMMIT
+    monkeypatch.chdir(tmp_path)  # not a git checkout
+    Trainer(config(tmp_path / "run", iterations=1, test_every=1), progress=False).run()
+    assert policy_files.load(tmp_path / "run" / "latest.npz").metadata["commit"] == build_info.COMMIT

@@ -10,12 +10,14 @@ USAGE_ERROR = 2
 
 
 def add_version(parser) -> None:
-    """`--version` prints the command, the package version, the distribution that installed it and the
-    name it imports as."""
+    """`--version` prints the command, the package version, the distribution that installed it, the name it
+    imports as and the commit it was built from."""
     import swarm_evolve
+    from swarm_evolve import build_info
 
     parser.add_argument("--version", action="version", version=f"{parser.prog} {swarm_evolve.__version__} "
-                        f"(distribution {DISTRIBUTION}, import package {swarm_evolve.__name__})")
+                        f"(distribution {DISTRIBUTION}, import package {swarm_evolve.__name__}, "
+                        f"built from commit {build_info.COMMIT})")
 
 
 DISTRIBUTION = "swarm-evolve"  # the name pip knows; the import name is `swarm_evolve` (README: Installing)

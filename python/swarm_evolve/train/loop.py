@@ -4,14 +4,13 @@ checkpoint. A run is a pure function of its config: resuming from a checkpoint c
 from __future__ import annotations
 
 import json
-import subprocess
 import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from swarm_evolve import policy as policy_files
+from swarm_evolve import build_info, policy as policy_files
 from swarm_evolve.evaluate import (EpisodeJob, Evaluator, ExplicitMember, episode_seeds, noise_seed_sequence, open_evaluator,
                             population_distribution, population_jobs, test_seeds)
 from swarm_evolve.layout import Layout, mission_layout, policy_layout
@@ -39,18 +38,6 @@ TIMING_COLUMNS = ("wall_time", "episodes_per_s", "episode_time", "update_time")
 
 class TrainError(ValueError):
     """The run cannot start: the mission, the folder or the settings do not allow it."""
-
-
-def source_commit() -> str:
-    """The commit of the working directory's checkout, '+dirty' when it has uncommitted changes; 'unknown'
-    outside git. Recorded in policy files so a result can be traced to the code that trained it."""
-    try:
-        head = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True,
-                               text=True, check=True).stdout.strip()
-    except (OSError, subprocess.CalledProcessError):
-        return "unknown"
-    return head + ("+dirty" if dirty else "")
 
 
 def score_stats(prefix: str, scores) -> dict:
@@ -215,7 +202,9 @@ class Trainer:
         self.wall_time = 0.0
         self.best_score = -np.inf
         self.skipped: list[float] = []  # per iteration, the fraction of its episodes a deadline skipped
-        self.commit = source_commit()
+        # The commit the installed package was built from, not the checkout the trainer runs in, which may
+        # be the user's own project or none.
+        self.commit = build_info.COMMIT
 
     # -- state ----------------------------------------------------------------------------------------
     def _save_state(self) -> None:
