@@ -21,11 +21,13 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
 
 from swarm_evolve import policy as policy_files
+from swarm_evolve.cli.common import guarded, stop_on_sigterm
 from swarm_evolve.evaluate import EpisodeJob, ExplicitMember, LocalPool, test_seeds
 from swarm_evolve.layout import policy_layout
 from swarm_evolve.layout.files import load_member
@@ -212,7 +214,7 @@ def plot(runs: dict[str, list[list[dict]]], out: Path, title: str) -> Path:
     return out
 
 
-def main() -> None:
+def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("study", choices=sorted(STUDIES))
     parser.add_argument("--population", type=int, help="N (default: the study's, 300)")
@@ -268,7 +270,10 @@ def main() -> None:
             if args.final_episodes else None)
     print(write_results(out, header, baseline, runs, f"{Path(mission).stem}: N {population}, {n_seeds} seed(s) per arm",
                         wide))
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    # A study runs for hours: Ctrl-C or SIGTERM stops it cleanly, and the same command continues it.
+    stop_on_sigterm()
+    sys.exit(guarded(main))

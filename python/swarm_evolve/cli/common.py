@@ -27,6 +27,18 @@ class UserError(Exception):
     """A problem with the command's input that the user can fix."""
 
 
+def stop_on_sigterm() -> None:
+    """SIGTERM (a scheduler's pre-emption, `kill`) ends a run like Ctrl-C: the pool's `with` block shuts the
+    workers down and frees the shared memory, instead of the process vanishing and leaving both to the
+    resource tracker; guarded() then says "interrupted"."""
+    import signal
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, interrupt)
+
+
 def guarded(body: Callable[[], int]) -> int:
     from swarm_evolve.errors import MissionError
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from swarm_evolve.cli.common import UserError, add_version, guarded
+from swarm_evolve.cli.common import UserError, add_version, guarded, stop_on_sigterm
 
 _KEYS = ("algo", "iterations", "population", "sigma", "lr", "workers", "out", "seed", "episodes_per_sample",
          "test_every", "test_episodes", "policy", "team", "init", "backend", "address", "deadline")
@@ -127,17 +127,6 @@ def _coevolve(config, pool_values: dict, args) -> int:
     return 0
 
 
-def _stop_on_sigterm() -> None:
-    """SIGTERM ends a run like Ctrl-C: the pool's `with` block shuts the workers down and frees the shared
-    memory, instead of the process vanishing and leaving both to the resource tracker."""
-    import signal
-
-    def interrupt(signum, frame):
-        raise KeyboardInterrupt
-
-    signal.signal(signal.SIGTERM, interrupt)
-
-
 def train_main(argv: list[str]) -> int:
     args = build_parser().parse_args(argv)
 
@@ -148,7 +137,7 @@ def train_main(argv: list[str]) -> int:
         from swarm_evolve.train.config import from_mapping, read_yaml, resume_values
         from swarm_evolve.train.run_folder import RunFolderError
 
-        _stop_on_sigterm()
+        stop_on_sigterm()
         try:
             values = read_yaml(args.config) if args.config else {}
         except ConfigError as error:
