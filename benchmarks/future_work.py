@@ -26,7 +26,7 @@ from pathlib import Path
 
 import yaml
 
-from learning import final_test, train, untrained, wide_evaluation, write_results
+from learning import final_test, run_study, train, untrained, wide_evaluation, write_results
 
 BASE_MISSION = Path(__file__).resolve().parents[1] / "missions" / "base_attack_small.yaml"
 # The autopilot's proportional gains, searched within [1/4, 4] of their defaults.
@@ -128,4 +128,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    run_study(main)

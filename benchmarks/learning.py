@@ -273,7 +273,12 @@ def main() -> int:
     return 0
 
 
-if __name__ == "__main__":
-    # A study runs for hours: Ctrl-C or SIGTERM stops it cleanly, and the same command continues it.
+def run_study(main) -> None:
+    """Runs a study script's main. A study runs for hours: Ctrl-C or SIGTERM stops it cleanly (the pool shut
+    down, "interrupted", exit 130) and the same command continues it."""
     stop_on_sigterm()
     sys.exit(guarded(main))
+
+
+if __name__ == "__main__":
+    run_study(main)

@@ -14,7 +14,7 @@ import itertools
 from pathlib import Path
 
 import numpy as np
-from learning import final_test, train
+from learning import final_test, run_study, train
 
 MISSION = "missions/base_attack_small.xml"
 # Values about a factor 2-3 apart around each default: wide enough to see a slope at a small budget.
@@ -68,4 +68,4 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    run_study(main)
