@@ -6,7 +6,9 @@
 Each run is a swarm-evolve run folder OUT/STUDY/ARM-seedS; an existing folder is resumed, so an interrupted
 study continues where it stopped (bit for bit) and a finished one is only re-tabulated. --population,
 --iterations and --seeds shrink a study to what a machine can afford; the table says what was run.
-The small study adds ES with m = 3 episodes per sample and N/3 samples: the same episodes per iteration.
+The small study adds ES with m = 3 episodes per sample and N/3 samples (the same episodes per iteration),
+and ES at two other settings than its tuned defaults, to see whether its place at this budget is its tuning:
+the paper's σ 0.02, and an Adam step 0.003, a third of the default.
 
 Writes OUT/STUDY/curves.png in the paper's Fig. 4 layout (top: the perturbed members' scores, median with
 the 25-75 % band; bottom: test scores of the mean; left x in iterations, right in episodes; one colour per
@@ -22,6 +24,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
@@ -38,19 +41,37 @@ from swarm_evolve.train import TrainConfig, Trainer
 from swarm_evolve.train.loop import choose_target
 from swarm_evolve.train.plot import read_run
 
+
+@dataclass(frozen=True)
+class Arm:
+    """One arm of a study: an algorithm, its episodes per sample m, and the settings (TrainConfig fields)
+    that differ from the algorithm's defaults; `name` names its run folders and its line."""
+    name: str
+    algo: str
+    m: int = 1
+    settings: tuple[tuple[str, float], ...] = ()
+
+
+ES, CEM, GASS = Arm("es", "es"), Arm("cem", "cem"), Arm("gass", "gass")
 STUDIES = {
     "small": dict(mission="missions/base_attack_small.xml", population=300, iterations=150, seeds=3,
-                  test_every=10, arms=(("es", 1), ("cem", 1), ("gass", 1), ("es", 3))),
+                  test_every=10, arms=(ES, CEM, GASS, Arm("es-m3", "es", m=3),
+                                       Arm("es-sigma0.02", "es", settings=(("sigma", 0.02),)),
+                                       Arm("es-lr0.003", "es", settings=(("lr", 0.003),)))),
+    # The paper ran ES with σ 0.02 (Sec. IV-A).
     "paper": dict(mission="missions/base_attack.xml", population=300, iterations=60, seeds=1,
-                  test_every=5, arms=(("es", 1), ("cem", 1), ("gass", 1))),
+                  test_every=5, arms=(Arm("es", "es", settings=(("sigma", 0.02),)), CEM, GASS)),
 }
-# Settings that differ from the algorithm's defaults, per study: the paper ran ES with σ 0.02 (Sec. IV-A).
-PINNED = {"paper": {"es": {"sigma": 0.02}}}
 COLOURS = {"es": "tab:blue", "cem": "tab:orange", "gass": "tab:green", "sep_cma": "tab:red"}
+# An arm that is a variant of another algorithm's arm keeps its colour and gets its own line style.
+STYLES = {"-m3": "--", "-sigma": ":", "-lr": "-."}
 
 
-def arm_name(algo: str, m: int) -> str:
-    return algo if m == 1 else f"{algo}-m{m}"
+def describe(arm: Arm) -> str:
+    """The arm's settings for the table's header: σ and step, the defaults unless the arm sets them."""
+    chosen = {"sigma": OPTIMIZERS[arm.algo].DEFAULTS["sigma"], "lr": OPTIMIZERS[arm.algo].DEFAULTS["lr"],
+              **dict(arm.settings)}
+    return f"{arm.name} σ {chosen['sigma']:g} lr {chosen['lr']:g}" + (f" m {arm.m}" if arm.m > 1 else "")
 
 
 def train(mission: str, folder: Path, algo: str, seed: int, population: int, iterations: int, m: int,
@@ -184,7 +205,7 @@ def plot(runs: dict[str, list[list[dict]]], out: Path, title: str) -> Path:
     fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharey="row", constrained_layout=True)
     for k, (arm, seeds) in enumerate(runs.items()):
         colour = COLOURS.get(arm.split("-")[0], f"C{k}")  # line and band alike; an arm of no algorithm by order
-        style = "-" if "-m" not in arm else "--"
+        style = next((s for suffix, s in STYLES.items() if suffix in arm), "-")
         n = min(len(rows) for rows in seeds)
         for col, xkey in enumerate(("iteration", "episodes")):
             x = [seeds[0][i][xkey] for i in range(n)]
@@ -224,7 +245,7 @@ def main() -> int:
     parser.add_argument("--test-episodes", type=int, default=10)
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--out", default="runs/learning")
-    parser.add_argument("--arms", nargs="+", choices=sorted({arm_name(a, m) for st in STUDIES.values() for a, m in st["arms"]}),
+    parser.add_argument("--arms", nargs="+", choices=sorted({arm.name for st in STUDIES.values() for arm in st["arms"]}),
                         help="only these arms of the study")
     parser.add_argument("--step", type=int, help="advance all runs together, K iterations at a time")
     parser.add_argument("--final-episodes", type=int, default=100,
@@ -235,7 +256,7 @@ def main() -> int:
         parser.error(f"--final-episodes must be at least 0, got {args.final_episodes}")
     if args.step is not None and args.step < 1:
         parser.error(f"--step must be at least 1, got {args.step}")
-    missing = set(args.arms or ()) - {arm_name(a, m) for a, m in study["arms"]}
+    missing = set(args.arms or ()) - {arm.name for arm in study["arms"]}
     if missing:
         parser.error(f"the {args.study} study has no arm {', '.join(sorted(missing))}")
     population = args.population or study["population"]
@@ -243,29 +264,27 @@ def main() -> int:
     n_seeds = args.seeds or study["seeds"]
     out = Path(args.out) / args.study
     mission = study["mission"]
-    arms = [(algo, m) for algo, m in study["arms"] if not args.arms or arm_name(algo, m) in args.arms]
+    arms = [arm for arm in study["arms"] if not args.arms or arm.name in args.arms]
     runs: dict[str, list[list[dict]]] = {}
     # With --step K every run goes to K iterations, then all to 2K, ...: a study cut short leaves its arms
     # at the same progress rather than some finished and others not started.
     targets = sorted({*range(args.step, iterations, args.step), iterations}) if args.step else [iterations]
     for target in targets:
         runs = {}
-        for algo, m in arms:
+        for arm in arms:
             for seed in range(n_seeds):
                 # Equal episodes per iteration: m episodes per sample for N/m samples (kept even for mirroring).
-                n = population if m == 1 else max(2, 2 * round(population / m / 2))
-                folder = out / f"{arm_name(algo, m)}-seed{seed}"
-                rows = train(mission, folder, algo, seed, n, target, m, args.test_every or study["test_every"],
-                             args.test_episodes, args.workers, **PINNED.get(args.study, {}).get(algo, {}))
-                runs.setdefault(arm_name(algo, m), []).append(rows)
-                print(f"{arm_name(algo, m)} seed {seed}: {rows[-1]['iteration']} iterations, {rows[-1]['episodes']} "
+                n = population if arm.m == 1 else max(2, 2 * round(population / arm.m / 2))
+                folder = out / f"{arm.name}-seed{seed}"
+                rows = train(mission, folder, arm.algo, seed, n, target, arm.m,
+                             args.test_every or study["test_every"], args.test_episodes, args.workers,
+                             **dict(arm.settings))
+                runs.setdefault(arm.name, []).append(rows)
+                print(f"{arm.name} seed {seed}: {rows[-1]['iteration']} iterations, {rows[-1]['episodes']} "
                       f"episodes, final test median {final_test(rows):.2f}", flush=True)
     baseline = [untrained(mission, s, args.test_episodes, args.workers) for s in range(n_seeds)]
-    pinned = PINNED.get(args.study, {})
-    settings = ", ".join(f"{a} σ {pinned.get(a, {}).get('sigma', OPTIMIZERS[a].DEFAULTS['sigma']):g} "
-                         f"lr {pinned.get(a, {}).get('lr', OPTIMIZERS[a].DEFAULTS['lr']):g}" for a in dict(arms))
     header = (f"{mission}: N {population}, {iterations} iterations, {n_seeds} run seed(s) per arm, "
-              f"{args.test_episodes} held-out test episodes per seed; defaults: {settings}")
+              f"{args.test_episodes} held-out test episodes per seed; settings: {', '.join(map(describe, arms))}")
     wide = (wide_evaluation(out, mission, runs, n_seeds, args.final_episodes, args.workers)
             if args.final_episodes else None)
     print(write_results(out, header, baseline, runs, f"{Path(mission).stem}: N {population}, {n_seeds} seed(s) per arm",
