@@ -8,7 +8,7 @@ study continues where it stopped (bit for bit) and a finished one is only re-tab
 --iterations and --seeds shrink a study to what a machine can afford; the table says what was run.
 The small study adds ES with m = 3 episodes per sample and N/3 samples (the same episodes per iteration),
 and ES at two other settings than its tuned defaults, to see whether its place at this budget is its tuning:
-the paper's σ 0.02, and an Adam step 0.003, a third of the default.
+the paper's σ 0.02, and an Adam step 0.003, a third of the default. The paper study adds ES at that step.
 
 Writes OUT/STUDY/curves.png in the paper's Fig. 4 layout (top: the perturbed members' scores, median with
 the 25-75 % band; bottom: test scores of the mean; left x in iterations, right in episodes; one colour per
@@ -58,12 +58,16 @@ STUDIES = {
                   test_every=10, arms=(ES, CEM, GASS, Arm("es-m3", "es", m=3),
                                        Arm("es-sigma0.02", "es", settings=(("sigma", 0.02),)),
                                        Arm("es-lr0.003", "es", settings=(("lr", 0.003),)))),
-    # The paper ran ES with σ 0.02 (Sec. IV-A).
+    # The paper ran ES with σ 0.02 (Sec. IV-A); the second ES arm takes the Adam step that did best in the
+    # small study.
     "paper": dict(mission="missions/base_attack.xml", population=300, iterations=60, seeds=1,
-                  test_every=5, arms=(Arm("es", "es", settings=(("sigma", 0.02),)), CEM, GASS)),
+                  test_every=5, arms=(Arm("es", "es", settings=(("sigma", 0.02),)), CEM, GASS,
+                                      Arm("es-lr0.003", "es", settings=(("sigma", 0.02), ("lr", 0.003))))),
 }
-COLOURS = {"es": "tab:blue", "cem": "tab:orange", "gass": "tab:green", "sep_cma": "tab:red"}
-# An arm that is a variant of another algorithm's arm keeps its colour and gets its own line style.
+# One colour per algorithm, as in the paper's Fig. 4; ES's other settings get colours of their own, so
+# that they can be told apart from ES at its defaults, and a line style of their own.
+COLOURS = {"es": "tab:blue", "cem": "tab:orange", "gass": "tab:green", "sep_cma": "tab:red",
+           "es-sigma0.02": "tab:cyan", "es-lr0.003": "tab:purple"}
 STYLES = {"-m3": "--", "-sigma": ":", "-lr": "-."}
 
 
@@ -204,7 +208,8 @@ def plot(runs: dict[str, list[list[dict]]], out: Path, title: str) -> Path:
 
     fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharey="row", constrained_layout=True)
     for k, (arm, seeds) in enumerate(runs.items()):
-        colour = COLOURS.get(arm.split("-")[0], f"C{k}")  # line and band alike; an arm of no algorithm by order
+        # Line and band alike; an arm of no colour by order.
+        colour = COLOURS.get(arm, COLOURS.get(arm.split("-")[0], f"C{k}"))
         style = next((s for suffix, s in STYLES.items() if suffix in arm), "-")
         n = min(len(rows) for rows in seeds)
         for col, xkey in enumerate(("iteration", "episodes")):
