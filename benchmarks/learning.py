@@ -64,17 +64,16 @@ STUDIES = {
                   test_every=5, arms=(Arm("es", "es", settings=(("sigma", 0.02),)), CEM, GASS,
                                       Arm("es-lr0.003", "es", settings=(("sigma", 0.02), ("lr", 0.003))))),
 }
-# One colour per algorithm, as in the paper's Fig. 4; ES's other settings get colours of their own, so
-# that they can be told apart from ES at its defaults, and a line style of their own.
-COLOURS = {"es": "tab:blue", "cem": "tab:orange", "gass": "tab:green", "sep_cma": "tab:red",
-           "es-sigma0.02": "tab:cyan", "es-lr0.003": "tab:purple"}
-STYLES = {"-m3": "--", "-sigma": ":", "-lr": "-."}
+# One colour per algorithm, as in the paper's Fig. 4. A variant arm, known by its name's suffix, gets a
+# line style of its own and, where it changes σ or the step, a colour of its own (None: its algorithm's),
+# so that it can be told apart from the algorithm at its defaults.
+COLOURS = {"es": "tab:blue", "cem": "tab:orange", "gass": "tab:green", "sep_cma": "tab:red"}
+VARIANTS = {"-m3": (None, "--"), "-sigma": ("tab:cyan", ":"), "-lr": ("tab:purple", "-.")}
 
 
 def describe(arm: Arm) -> str:
     """The arm's settings for the table's header: σ and step, the defaults unless the arm sets them."""
-    chosen = {"sigma": OPTIMIZERS[arm.algo].DEFAULTS["sigma"], "lr": OPTIMIZERS[arm.algo].DEFAULTS["lr"],
-              **dict(arm.settings)}
+    chosen = {**OPTIMIZERS[arm.algo].DEFAULTS, **dict(arm.settings)}
     return f"{arm.name} σ {chosen['sigma']:g} lr {chosen['lr']:g}" + (f" m {arm.m}" if arm.m > 1 else "")
 
 
@@ -208,9 +207,9 @@ def plot(runs: dict[str, list[list[dict]]], out: Path, title: str) -> Path:
 
     fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharey="row", constrained_layout=True)
     for k, (arm, seeds) in enumerate(runs.items()):
-        # Line and band alike; an arm of no colour by order.
-        colour = COLOURS.get(arm, COLOURS.get(arm.split("-")[0], f"C{k}"))
-        style = next((s for suffix, s in STYLES.items() if suffix in arm), "-")
+        variant, style = next((v for suffix, v in VARIANTS.items() if suffix in arm), (None, "-"))
+        # Line and band alike; an arm of no algorithm by order.
+        colour = variant or COLOURS.get(arm.split("-")[0], f"C{k}")
         n = min(len(rows) for rows in seeds)
         for col, xkey in enumerate(("iteration", "episodes")):
             x = [seeds[0][i][xkey] for i in range(n)]
