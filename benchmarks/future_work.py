@@ -12,8 +12,9 @@ distribution), for the same number of episodes, with the run seeds 0.. shared be
     roles       one network per group (two roles), ES
     per-agent   one network per attacker (ten copies), ES
 
-Each run is a swarm-evolve run folder OUT/future/ARM-seedS, resumed when it exists (bit for bit), so an
-interrupted study continues; with --step K all runs advance K iterations at a time. Writes
+Each run is a swarm-evolve run folder OUT/future/ARM-seedS, re-tabulated when it holds the finished run,
+else trained there (learning.py's train: continued from a checkpoint, or from scratch); with --step K all
+runs advance K iterations at a time. Writes
 OUT/future/table.md (final test medians of the mean on each run seed's held-out test seeds, never used in
 training, with a bootstrap 95 % interval of the mean over seeds) and OUT/future/curves.png (learning.py's
 Fig. 4 layout), with a second table of each run's final mean on --final-episodes (100) held-out episodes.
@@ -121,7 +122,8 @@ def main() -> None:
               f"{args.population}, {args.iterations} iterations, {args.seeds} run seed(s) per arm, "
               f"{args.test_episodes} held-out test episodes per seed; gains {', '.join(GAINS)} in "
               f"[{GAIN_RANGE[0]:g}, {GAIN_RANGE[1]:g}] x default")
-    wide = (wide_evaluation(out, str(mission), runs, args.seeds, args.final_episodes, args.workers)
+    wide = (wide_evaluation(out, str(mission), runs, args.seeds, args.final_episodes, args.workers,
+                            args.iterations)
             if args.final_episodes else None)
     print(write_results(out, header, baseline, runs,
                         f"issue #15 on base_attack_small: N {args.population}, {args.seeds} seed(s) per arm", wide))

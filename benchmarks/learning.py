@@ -3,9 +3,14 @@
     .venv/bin/python benchmarks/learning.py small [--workers 2]    # base_attack_small, N 300, 150 it., 3 seeds
     .venv/bin/python benchmarks/learning.py paper [--workers 2]    # base_attack (the paper's), N 300, 60 it.
 
-Each run is a swarm-evolve run folder OUT/STUDY/ARM-seedS; an existing folder is resumed, so an interrupted
-study continues where it stopped (bit for bit) and a finished one is only re-tabulated. --population,
---iterations and --seeds shrink a study to what a machine can afford; the table says what was run.
+Each run is a swarm-evolve run folder OUT/STUDY/ARM-seedS. A folder that holds the finished run (its
+metrics.csv up to the iterations asked for, and its final mean, latest.npz) is only re-tabulated; any other
+is trained: continued from the checkpoint an interrupted sitting left there (bit for bit), or, without one,
+run again from scratch, which its seeds make the same bits on the same instruction set (_core.BUILD_ISA).
+The repository keeps what the tables and figures are made from (config.json, mission.yaml, metrics.csv
+and latest.npz), never a checkpoint, so a study is planned as whole runs that finish in one sitting.
+--population, --iterations and --seeds shrink a study to what a machine can afford; the table says what
+was run.
 The small study adds ES with m = 3 episodes per sample and N/3 samples (the same episodes per iteration),
 and ES at two other settings than its tuned defaults, to see whether its place at this budget is its tuning:
 the paper's σ 0.02, and an Adam step 0.003, a third of the default. The paper study adds ES at that step.
@@ -22,6 +27,7 @@ worth 50) cannot rank the arms.
 from __future__ import annotations
 
 import argparse
+import csv
 import json
 import sys
 from dataclasses import dataclass
@@ -30,7 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from swarm_evolve import policy as policy_files
-from swarm_evolve.cli.common import guarded, stop_on_sigterm
+from swarm_evolve.cli.common import UserError, guarded, stop_on_sigterm
 from swarm_evolve.evaluate import EpisodeJob, ExplicitMember, LocalPool, test_seeds
 from swarm_evolve.layout import policy_layout
 from swarm_evolve.layout.files import load_member
@@ -39,7 +45,7 @@ from swarm_evolve.optim import OPTIMIZERS
 from swarm_evolve.sim import Simulator
 from swarm_evolve.train import TrainConfig, Trainer
 from swarm_evolve.train.loop import choose_target
-from swarm_evolve.train.plot import read_run
+from swarm_evolve.train import run_folder as rf
 
 
 @dataclass(frozen=True)
@@ -79,12 +85,30 @@ def describe(arm: Arm) -> str:
 
 def train(mission: str, folder: Path, algo: str, seed: int, population: int, iterations: int, m: int,
           test_every: int, test_episodes: int, workers: int, **settings) -> list[dict]:
-    """One run to `iterations`, resuming `folder` when it holds the run already; returns all its rows."""
+    """One run to `iterations` in `folder`; returns its rows up to there. A folder holding the finished run
+    (metrics to `iterations` or beyond, and its final mean) is only read; any other is trained, continued
+    from its checkpoint or, with none, from scratch."""
     config = TrainConfig(mission=mission, out=str(folder), algo=algo, iterations=iterations,
                          population=population, workers=workers, seed=seed, episodes_per_sample=m,
                          test_every=test_every, test_episodes=test_episodes, **settings)
-    Trainer(config, resume=(folder / "config.json").exists(), progress=False).run()
-    return read_run(folder)
+    # The Trainer checks that a folder which exists holds this run (its settings and mission).
+    trainer = Trainer(config, resume=(folder / rf.CONFIG).exists(), progress=False)
+    rows = read_metrics(folder)
+    if not (rows and rows[-1]["iteration"] >= iterations and (folder / rf.LATEST).exists()):
+        trainer.run()
+        rows = read_metrics(folder)
+    return [r for r in rows if r["iteration"] <= iterations]
+
+
+def read_metrics(folder: Path) -> list[dict]:
+    """A run's metrics.csv as rows of numbers (iteration and episodes integers, an empty cell None): the
+    record a study keeps, the same values as metrics.jsonl (Python writes a float's shortest round trip)."""
+    path = folder / rf.METRICS_CSV
+    if not path.exists():
+        return []
+    with open(path, newline="") as f:
+        return [{k: None if v == "" else int(v) if k in ("iteration", "episodes") else float(v) for k, v in row.items()}
+                for row in csv.DictReader(f)]
 
 
 def final_test(rows: list[dict]) -> float:
@@ -111,25 +135,32 @@ def test_scores(team: str, layout, vector, seed: int, episodes: int, workers: in
         return [float(x) for x in pool.evaluate([job])[0].scores[team]]
 
 
-def held_out(folder: Path, seed: int, episodes: int, workers: int) -> list[float]:
+def held_out(folder: Path, seed: int, episodes: int, workers: int, iterations: int) -> list[float]:
     """Scores of a run's final mean (its latest.npz, whole layout) on the first `episodes` test seeds of run
     seed `seed`: the stream its test points draw from, which training never uses, but wider than their 10
-    episodes, so that where the runs ended is compared on more than a few base hits."""
+    episodes, so that where the runs ended is compared on more than a few base hits. The run must have
+    ended at `iterations`, the table's."""
+    done = read_metrics(folder)[-1]["iteration"]
+    if done != iterations:
+        raise UserError(f"{folder} holds {done} iterations, so its latest.npz is the mean after {done}, not "
+                        f"after the {iterations} asked for; ask for --iterations {done}, or use another --out")
     stored = json.loads((folder / "config.json").read_text())
     config = TrainConfig(mission=str(folder / "mission.yaml"), out=str(folder), policy=stored.get("policy", ""),
                          team=stored.get("team", ""))
     sim = Simulator(load_mission(config.mission))  # the run's own record, overrides applied
     target = choose_target(sim, config)
-    latest = folder / "latest.npz"
+    latest = folder / rf.LATEST
     vector = policy_files.load(latest).params if target.network is not None else load_member(latest, target.layout)
     return test_scores(target.team, target.layout, vector, seed, episodes, workers)
 
 
-def wide_evaluation(out: Path, mission: str, arms, seeds: int, episodes: int, workers: int):
+def wide_evaluation(out: Path, mission: str, arms, seeds: int, episodes: int, workers: int, iterations: int):
     """write_results' `wide`: (episodes, {arm: each seed's scores}) of the untrained network and of every
-    run's final mean on `episodes` held-out test episodes of each run seed (OUT/ARM-seedS are the runs)."""
+    run's final mean, after `iterations`, on `episodes` held-out test episodes of each run seed
+    (OUT/ARM-seedS are the runs)."""
     scores = {"untrained": [untrained_scores(mission, s, episodes, workers) for s in range(seeds)]}
-    scores |= {arm: [held_out(out / f"{arm}-seed{s}", s, episodes, workers) for s in range(seeds)] for arm in arms}
+    scores |= {arm: [held_out(out / f"{arm}-seed{s}", s, episodes, workers, iterations) for s in range(seeds)]
+               for arm in arms}
     return episodes, scores
 
 
@@ -289,7 +320,7 @@ def main() -> int:
     baseline = [untrained(mission, s, args.test_episodes, args.workers) for s in range(n_seeds)]
     header = (f"{mission}: N {population}, {iterations} iterations, {n_seeds} run seed(s) per arm, "
               f"{args.test_episodes} held-out test episodes per seed; settings: {', '.join(map(describe, arms))}")
-    wide = (wide_evaluation(out, mission, runs, n_seeds, args.final_episodes, args.workers)
+    wide = (wide_evaluation(out, mission, runs, n_seeds, args.final_episodes, args.workers, iterations)
             if args.final_episodes else None)
     print(write_results(out, header, baseline, runs, f"{Path(mission).stem}: N {population}, {n_seeds} seed(s) per arm",
                         wide))
@@ -298,7 +329,7 @@ def main() -> int:
 
 def run_study(main) -> None:
     """Runs a study script's main. A study runs for hours: Ctrl-C or SIGTERM stops it cleanly (the pool shut
-    down, "interrupted", exit 130) and the same command continues it."""
+    down, "interrupted", exit 130) and the same command continues it from the checkpoints it left."""
     stop_on_sigterm()
     sys.exit(guarded(main))
 

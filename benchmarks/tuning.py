@@ -3,7 +3,7 @@ cell with the same episode budget (N x iterations), scored by the mean's final t
 
     .venv/bin/python benchmarks/tuning.py [--population 20] [--iterations 10] [--seeds 1] [--workers 2]
 
-Cells run as swarm-evolve run folders under OUT/ALGO/..., resumed when present. Writes OUT/grid.md and
+Cells run as swarm-evolve run folders under OUT/ALGO/... (learning.py's train: a finished one is only read). Writes OUT/grid.md and
 prints it.
 """
 
