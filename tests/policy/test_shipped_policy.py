@@ -1,7 +1,7 @@
 """The shipped policy (policies/base_attack.npz, issue #17 §3): it still flies, and better than untrained.
 
 These fail when physics, observation or scoring changes make the file stale: retrain it then with the
-command in its README section (metadata 'settings' and 'iterations' say what it had).
+command in its section of docs/results.md (metadata 'settings' and 'iterations' say what it had).
 """
 
 import warnings
