@@ -9,7 +9,8 @@ from swarm_evolve.mission.overrides import apply_overrides
 from swarm_evolve.mission.source import read_source
 from swarm_evolve.mission.spec import (EntitySpec, GainSpec, MissionSpec, OptimizeSpec, PluginSpec, PolicySpec, RunSpec,
                                 SpawnSpec, TeamSpec, WeightsSpec)
-from swarm_evolve.mission.validate import Context, build_spec
+from swarm_evolve.mission.fields import Context
+from swarm_evolve.mission.validate import build_spec
 
 __all__ = ["load_mission", "MissionSpec", "MissionError", "EntitySpec", "PluginSpec", "PolicySpec", "RunSpec",
            "SpawnSpec", "TeamSpec", "OptimizeSpec", "WeightsSpec", "GainSpec"]

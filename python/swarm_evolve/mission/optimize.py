@@ -7,6 +7,7 @@ validated mission cannot fail on the user's input.
 from __future__ import annotations
 
 from swarm_evolve import _core, registry
+from swarm_evolve.mission.fields import items, section
 from swarm_evolve.mission.schema import BLOCK, BLOCK_OPTIONS, GAIN, OPTIMIZE, WEIGHTS
 from swarm_evolve.mission.spec import BlockSpec, EntitySpec, GainSpec, OptimizeSpec, WeightsSpec
 
@@ -16,8 +17,6 @@ IMPLICIT_POLICY = _core.DEFAULT_POLICY_NAME  # what a neural group that names no
 
 
 def build_optimize(ctx, node, entities: tuple[EntitySpec, ...], team_names: list[str]) -> OptimizeSpec:
-    from swarm_evolve.mission.validate import _items, section  # the validator's own helpers; it imports this module
-
     path = ("optimize",)
     raw = section(ctx, node, path, OPTIMIZE, "the optimize section")
     if raw["team"] and raw["team"] not in team_names:
@@ -25,7 +24,7 @@ def build_optimize(ctx, node, entities: tuple[EntitySpec, ...], team_names: list
                        options=team_names, value=raw["team"])
     running = sorted({e.policy or IMPLICIT_POLICY for e in entities if e.autonomy.name == "neural" and e.count})
     weights = []
-    for i, item in enumerate(_items(ctx, raw["weights"], path + ("weights",))):
+    for i, item in enumerate(items(ctx, raw["weights"], path + ("weights",))):
         where = path + ("weights", i)
         spec = WeightsSpec(**section(ctx, item, where, WEIGHTS, "a weights entry"))
         if spec.policy not in running:
@@ -36,7 +35,7 @@ def build_optimize(ctx, node, entities: tuple[EntitySpec, ...], team_names: list
             raise ctx.fail(where + ("policy",), f"policy '{spec.policy}' is listed twice", "each policy once")
         weights.append(spec)
     gains = [_gain(ctx, item, path + ("gains", i), entities, team_names)
-             for i, item in enumerate(_items(ctx, raw["gains"], path + ("gains",)))]
+             for i, item in enumerate(items(ctx, raw["gains"], path + ("gains",)))]
     seen = {}
     for i, gain in enumerate(gains):
         for entity in gain.entities:
@@ -49,7 +48,7 @@ def build_optimize(ctx, node, entities: tuple[EntitySpec, ...], team_names: list
         raise ctx.fail(path, "declares nothing to train", "a 'weights' or a 'gains' entry")
     names = [w.policy for w in weights] + ([GAINS_BLOCK] if gains else [])
     blocks = []
-    for i, item in enumerate(_items(ctx, raw["blocks"], path + ("blocks",))):
+    for i, item in enumerate(items(ctx, raw["blocks"], path + ("blocks",))):
         blocks.append(_block(ctx, item, path + ("blocks", i), names))
         if blocks[-1].name in (b.name for b in blocks[:-1]):
             raise ctx.fail(path + ("blocks", i, "name"), f"block '{blocks[-1].name}' is set twice", "each block once")
@@ -57,7 +56,6 @@ def build_optimize(ctx, node, entities: tuple[EntitySpec, ...], team_names: list
 
 
 def _block(ctx, node, where: tuple, names: list[str]) -> BlockSpec:
-    from swarm_evolve.mission.validate import section
     from swarm_evolve.optim import OPTIMIZERS
     from swarm_evolve.optim.base import option_names
 
@@ -75,7 +73,6 @@ def _block(ctx, node, where: tuple, names: list[str]) -> BlockSpec:
 
 
 def _gain(ctx, node, where: tuple, entities, team_names) -> GainSpec:
-    from swarm_evolve.mission.validate import section
 
     raw = section(ctx, node, where, GAIN, "a gains entry")
     if bool(raw["team"]) == (raw["entity"] is not None):
