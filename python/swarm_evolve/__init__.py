@@ -14,6 +14,7 @@ _LAZY = {
     "MissionSpec": "swarm_evolve.mission",
     "Simulator": "swarm_evolve.sim",
     "EpisodeResult": "swarm_evolve.sim",
+    "Episode": "swarm_evolve.episode",
     "plugins": "swarm_evolve.registry",
 }
 

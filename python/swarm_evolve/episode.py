@@ -16,9 +16,12 @@ import numpy as np
 
 
 class Episode:
-    def __init__(self, sim, data):
+    """Made by `Simulator.episode`; `seed` is the episode's seed (the mission's when none was given)."""
+
+    def __init__(self, sim, data, seed: int):
         self._sim = sim
         self._data = data
+        self.seed = seed
 
     def observe(self) -> np.ndarray:
         """Runs the sense stage and the policy forward; returns the observations (agents x obs_size)."""
@@ -37,7 +40,7 @@ class Episode:
         """The episode's scores and statistics so far (the metric evaluated now), as an EpisodeResult."""
         raw = {"steps": self.steps, "sim_time": self.time, "teams": self._data.score(),
                "groups": self._data.group_stats()}
-        return self._sim._result(0, raw, 0.0)
+        return self._sim._result(self.seed, raw, 0.0)
 
     # The engine's state, by agent row.
     obs = property(lambda self: self._data.obs, doc="observations of observing agents (agents x obs_size)")

@@ -256,8 +256,9 @@ class Simulator:
         for name, values in self.resolve_policies(policies).items():
             data.set_policy(name, values)
         data.set_gains(_engine_gains(gains))
-        data.reset(self._seed(seed))
-        return Episode(self, data)
+        seed = self._seed(seed)
+        data.reset(seed)
+        return Episode(self, data, seed)
 
     def _seed(self, seed: int | None) -> int:
         seed = self.mission.run.seed if seed is None else int(seed)

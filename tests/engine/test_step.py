@@ -33,6 +33,15 @@ def test_stepping_by_hand_equals_run():
     assert ep.result().teams == sim.run(seed=4, policies={"blue": params}).teams
 
 
+def test_a_stepped_episode_reports_its_seed():
+    sim = swarm_evolve.Simulator(SMALL, ["run.duration=0.5", "run.seed=7"])
+    ep = sim.episode(seed=12)
+    assert isinstance(ep, swarm_evolve.Episode)
+    ep.step()
+    assert ep.seed == ep.result().seed == sim.run(seed=12).seed == 12
+    assert sim.episode().result().seed == 7  # no seed given: the mission's
+
+
 def test_external_policy_outputs_match_swarm_run_with_the_policy_file(tmp_path):
     """Blue flown by `external` from the network's outputs, computed outside the engine's policy stage
     between the two phases, ends exactly where `swarm-run --policy` ends with that policy file."""
