@@ -143,6 +143,21 @@ def checked_fitness(population, fitness, mean: np.ndarray, sampling_sigma: np.nd
     return f
 
 
+@dataclasses.dataclass
+class GaussianState:
+    """The state of a diagonal-Gaussian search that keeps nothing but its distribution (CEM and GASS)."""
+
+    mean: np.ndarray  # μ, (P,)
+    sigma: np.ndarray  # per-parameter σ, (P,)
+    iteration: np.ndarray  # 0-d int64
+
+    @classmethod
+    def start(cls, mean: np.ndarray, sigma: float | np.ndarray, sigma_floor: float) -> GaussianState:
+        """Iteration 0 at `mean` (a checked x0), with σ checked and raised to `sigma_floor`."""
+        return cls(mean=mean, sigma=np.maximum(check_sigma_array(sigma, mean.size), sigma_floor),
+                   iteration=np.asarray(0, dtype=np.int64))
+
+
 class Optimizer:
     """Base of ES, CEM and GASS. Subclasses set ``self.state`` (a dataclass with ``mean``, ``sigma``
     and an int64 0-d ``iteration``), and implement ``population_size``, ``_sampling_sigma`` and ``_update``."""

@@ -6,29 +6,21 @@
 
 ``lr`` is the smoothing factor s in (0, 1]; s = 1 is plain CEM (no smoothing). The additive noise
 term extra_std_k (a float or a schedule k -> float, e.g. decaying to 0) keeps σ from collapsing onto
-the elites too early, as SPEC §11 asks; ``sigma_floor`` is a hard lower bound on every σ.
+the elites too early (the noisy CEM of Szita & Lőrincz 2006); ``sigma_floor`` is a hard lower bound on every σ.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
 
 import numpy as np
 
-from .base import Optimizer, check_bool, check_number, check_population, check_sigma_array, check_x0, reject_unknown
+from .base import GaussianState, Optimizer, check_bool, check_number, check_population, check_x0, reject_unknown
 from .population import Population
 from .schedules import Schedule
 
-# Default additive noise: a tenth of SPEC §11's policy-weight σ of 0.02, small next to it, large next to 0.
+# Default additive noise: a tenth of the paper's policy-weight σ of 0.02 (Sec. IV-A), small next to it, large next to 0.
 DEFAULT_EXTRA_STD = 2e-3
-
-
-@dataclass
-class CEMState:
-    mean: np.ndarray  # μ, (P,)
-    sigma: np.ndarray  # per-parameter σ, (P,)
-    iteration: np.ndarray  # 0-d int64
 
 
 class CEM(Optimizer):
@@ -59,11 +51,7 @@ class CEM(Optimizer):
         self.extra_std_schedule = Schedule("extra_std", extra_std, minimum_inclusive=True)
         self.sigma_floor = check_number("sigma_floor", sigma_floor, low=0.0, low_inclusive=True)
         self.n_elite = max(1, int(round(self.elite_frac * self.population)))
-        self.state = CEMState(
-            mean=mean,
-            sigma=np.maximum(check_sigma_array(sigma, mean.size), self.sigma_floor),
-            iteration=np.asarray(0, dtype=np.int64),
-        )
+        self.state = GaussianState.start(mean, sigma, self.sigma_floor)
 
     def population_size(self) -> int:
         return self.population

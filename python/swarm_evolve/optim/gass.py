@@ -1,4 +1,4 @@
-"""Gradient-Based Adaptive Stochastic Search with independent Gaussians (Fan et al. 2018, Alg. 1; SPEC §11).
+"""Gradient-Based Adaptive Stochastic Search with independent Gaussians (Fan et al. 2018, Alg. 1).
 
 Per parameter: T(θ) = (θ, θ²), natural parameters ω = (μ/σ², −1/(2σ²)), weights w_i = S(J_i) > 0,
 η = Σ w_i, and
@@ -35,7 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .base import Optimizer, check_bool, check_number, check_population, check_sigma_array, check_x0, reject_unknown
+from .base import GaussianState, Optimizer, check_bool, check_number, check_population, check_x0, reject_unknown
 from .population import Population
 from .schedules import Schedule
 from .shaping import DEFAULT_GASS_BETA, exp_centered_ranks
@@ -149,13 +149,6 @@ def gass_step(
     return omega1 * var, var, int(capped.sum())
 
 
-@dataclass
-class GASSState:
-    mean: np.ndarray  # μ, (P,)
-    sigma: np.ndarray  # per-parameter σ, (P,)
-    iteration: np.ndarray  # 0-d int64
-
-
 class GASS(Optimizer):
     """Diagonal-Gaussian GASS. ``shaping`` (fitness -> positive weights) defaults to exp_centered_ranks(f, beta)."""
 
@@ -197,11 +190,7 @@ class GASS(Optimizer):
             raise ValueError(f"shaping must be a callable fitness -> positive weights, got {shaping!r}")
         self.beta = DEFAULT_GASS_BETA if beta is None else check_number("beta", beta, low=0.0, low_inclusive=False)
         self.shaping = shaping
-        self.state = GASSState(
-            mean=mean,
-            sigma=np.maximum(check_sigma_array(sigma, mean.size), self.sigma_floor),
-            iteration=np.asarray(0, dtype=np.int64),
-        )
+        self.state = GaussianState.start(mean, sigma, self.sigma_floor)
 
     def population_size(self) -> int:
         n = self.population * (self.iteration + 1) ** self.population_growth
