@@ -4,7 +4,7 @@
 
 Each case is one group of N agents with the `straight` autonomy and no interactions, built from
 tests/physics/missions/*.yaml with overrides; Simulator.run (one thread) is timed, reset included, and
-the best of the repeats is kept. The disturbances are at their SPEC defaults (gust 1 m/s, actuator noise
+the best of the repeats is kept. The disturbances are at their defaults (docs/models.md) (gust 1 m/s, actuator noise
 2%) so the RNG draws are part of the cost; `--quiet-air` turns them off.
 """
 

@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- The base attack with the models the paper's public code actually flew (SPEC §2): simple_aircraft and
+<!-- The base attack with the models the paper's public code actually flew (docs/models.md): simple_aircraft and
      simple_quadrotor with their scripted controllers, the public code's noisy-cone gun and policy output
      mapping. For comparison with base_attack and with the paper's published curves. -->
 <mission name="base_attack_simple">

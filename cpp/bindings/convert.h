@@ -11,7 +11,7 @@ namespace swarm::bindings {
 // MissionSpec.engine_config() -> MissionConfig, by the field tables of swarm/config.h (mission.cc).
 MissionConfig to_config(const pybind11::dict& config);
 // The tables as the mission schema: {section: [{name, kind, default, required, min, max, doc, choices,
-// plugin_kind, in_file, sub}]}, for python/swarm/mission/schema.py.
+// plugin_kind, in_file, sub}]}, for python/swarm_evolve/mission/schema.py.
 pybind11::dict mission_schema();
 // A config's tabled values ({run, teams, groups, policies}), as the schema's defaults are written.
 pybind11::dict config_as_python(const MissionConfig& config);
@@ -32,7 +32,7 @@ pybind11::dict replay_as_python(const Model& model, const Recorder& recorder);
 // This step's events as (type, time, a, b, team, hit) tuples.
 pybind11::list events_as_python(const std::vector<Event>& events);
 
-// The names of the engine's lists, for Python's one source of them (swarm/_core.pyi).
+// The names of the engine's lists, for Python's one source of them (python/swarm_evolve/_core.pyi).
 const char* activation_name(Activation activation);
 extern const char* const kEventTypeNames[5];
 extern const char* const kStageNames[kStageCount];

@@ -1,4 +1,4 @@
-// swarm._core: the engine's Python face. Conversions live in convert.cc, the Model/Data/Rollout handles
+// swarm_evolve._core: the engine's Python face. Conversions live in convert.cc, the Model/Data/Rollout handles
 // in model.cc, test hooks in testing.cc (as _core._testing); this file only assembles the module.
 #include <pybind11/pybind11.h>
 
@@ -47,7 +47,7 @@ constexpr bool kBuildSanitized = false;
 PYBIND11_MODULE(_core, m) {
   using namespace swarm;
   using namespace swarm::bindings;
-  m.doc() = "swarm engine (private; use the swarm package)";
+  m.doc() = "The swarm engine, compiled (private: use the swarm_evolve package, e.g. swarm_evolve.Simulator)";
   m.def("plugin_registry", &registry_as_python, "Every plugin's kind, name, doc and parameter table.");
   bind_model(m);
   py::module_ testing = m.def_submodule("_testing");

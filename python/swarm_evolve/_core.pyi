@@ -15,7 +15,7 @@ MAX_TEAMS: int                 # teams a mission may have (a bit each in the all
 POLICY_OUTPUTS: int            # outputs of every policy network (speed, heading, altitude commands)
 PRECISIONS: tuple[str, ...]    # the policy precisions, fp32 first
 DEFAULT_POLICY_NAME: str       # the policy a neural group that names none runs
-DEFAULT_POLICY_HIDDEN: tuple[int, ...]  # that network's hidden layer widths (SPEC §5)
+DEFAULT_POLICY_HIDDEN: tuple[int, ...]  # that network's hidden layer widths (docs/observations.md, The network)
 POSITION_LIMIT: float          # m from the origin, for every position
 BUILD_ISA: str                 # the instruction set the engine was compiled for, e.g. avx512f+fma
 BUILD_SANITIZED: bool          # built with the sanitizers (make sanitize)

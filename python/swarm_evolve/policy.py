@@ -1,6 +1,6 @@
 """Policy files: a policy network's flat float32 parameter vector with the shape it was trained for.
 
-A file holds ``params`` (float32, SPEC §5 layout: per layer the weight matrix out x in row-major, then the
+A file holds ``params`` (float32, docs/observations.md's layout: per layer the weight matrix out x in row-major, then the
 bias), ``layers`` (sizes, input first), ``activation`` and ``obs_version`` (the observation layout the
 input layer was trained on, docs/observations.md), and optionally ``metadata``: one JSON string saying how
 it was trained (the mission's content hash, algorithm, settings, iterations, commit), so a policy used on

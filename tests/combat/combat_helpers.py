@@ -40,7 +40,7 @@ def mission(entities, duration=10.0, dt=0.1, interactions=(), seed=3, blue_base=
 
 
 def p_hit(area, distance, sigma_deg=0.5):
-    """SPEC §8: p = 1 - exp(-A / A_disp), A_disp = pi (d tan sigma_d)^2."""
+    """docs/weapons.md, presented_area: p = 1 - exp(-A / A_disp), A_disp = pi (d tan sigma_d)^2."""
     spread = distance * math.tan(math.radians(sigma_deg))
     return 1.0 - math.exp(-area / (math.pi * spread * spread))
 

@@ -1,4 +1,4 @@
-"""The `avoidance` safety plugin (SPEC §6): ground first, then the nearest agent within 10 m."""
+"""The `avoidance` safety plugin (docs/weapons.md): ground first, then the nearest agent within 10 m."""
 
 import math
 

@@ -1,4 +1,4 @@
-"""The `defender` autonomy (SPEC §7): stations that cover the base, holding them, engaging attackers."""
+"""The `defender` autonomy (docs/weapons.md): stations that cover the base, holding them, engaging attackers."""
 
 import numpy as np
 import pytest

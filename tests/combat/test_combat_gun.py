@@ -1,4 +1,4 @@
-"""The `gun` weapon (SPEC §8): who draws fire, range and cone, rate and ammunition, hit statistics."""
+"""The `gun` weapon (docs/weapons.md): who draws fire, range and cone, rate and ammunition, hit statistics."""
 
 import math
 
@@ -114,7 +114,7 @@ def test_presented_area_hit_frequency(write_mission, motion, heading, distance, 
 
 def test_noisy_cone_hit_frequency(write_mission):
     # Aim noise N(0, 0.5^2) on pitch and yaw; half-width w/2 = (pi/2) exp(-d/50) on each axis:
-    # p = (2 Phi(w / 2 / 0.5) - 1)^2 = erf(w / (2 * 0.5 * sqrt 2))^2 -> 0.566 at 50 m (SPEC §8).
+    # p = (2 Phi(w / 2 / 0.5) - 1)^2 = erf(w / (2 * 0.5 * sqrt 2))^2 -> 0.566 at 50 m (docs/weapons.md, noisy_cone).
     distance = 50.0
     tree = mission([shooter(hit_model="noisy_cone"), entity("red", distance, 0, 100, min_spacing=0)],
                    duration=1e-3, dt=1e-3)

@@ -1,4 +1,4 @@
-"""`midair_fcl` (SPEC §9): collisions between the posed wireframes, swept so nothing tunnels."""
+"""`midair_fcl` (docs/weapons.md): collisions between the posed wireframes, swept so nothing tunnels."""
 
 import pytest
 

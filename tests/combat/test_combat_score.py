@@ -1,4 +1,4 @@
-"""Bases, the score of SPEC §10 on a constructed end state, and determinism with weapons."""
+"""Bases, the paper's score (combat_score) on a constructed end state, and determinism with weapons."""
 
 from pathlib import Path
 

@@ -11,7 +11,7 @@ MODELS = {
     "fixed_wing.yaml": "entities.0.autonomy={plugin: waypoints, points: [[2000, 2000, 250]]}",
     "quadrotor.yaml": "entities.0.autonomy={plugin: waypoints, points: [[50, 30, 110]]}",
 }
-DEFAULTS = "entities.0.motion.gust_std=1", "entities.0.motion.actuator_noise=0.02"  # the SPEC defaults
+DEFAULTS = "entities.0.motion.gust_std=1", "entities.0.motion.actuator_noise=0.02"  # the general defaults (docs/models.md)
 
 
 def same(a, b) -> bool:

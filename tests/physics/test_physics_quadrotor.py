@@ -48,7 +48,7 @@ def test_reaches_a_waypoint_100_m_away(quadrotor):
 
 
 def test_hover_with_the_default_disturbances_stays_close(quadrotor):
-    # SPEC defaults: gust sigma 1 m/s per axis drawn per episode, actuator noise 2% of the rotor range.
+    # The general defaults: gust sigma 1 m/s per axis drawn per episode, actuator noise 2% of the rotor range.
     f = quadrotor("run.duration=30", HOLD, "entities.0.motion={plugin: quadrotor}")
     assert np.linalg.norm(f.pos - f.pos[0], axis=1).max() <= 3.0
     assert np.linalg.norm(f.pos - f.pos[0], axis=1).max() > 1e-3  # the disturbances did act
@@ -73,7 +73,7 @@ def test_published_attitude_convention(quadrotor):
 
 def test_hover_attitude_rms_under_the_default_actuator_noise(quadrotor):
     # Still air, the model's default actuator noise (0.2 % of the rotor range; docs/models.md): roll and
-    # pitch stay within about a degree RMS (measured 0.8-1.1 deg over these seeds). The SPEC's 2 % gave
+    # pitch stay within about a degree RMS (measured 0.8-1.1 deg over these seeds). The general 2 % gave
     # 8-10 deg.
     for seed in (1, 2, 3):
         f = quadrotor("run.duration=60", HOLD, "entities.0.motion={plugin: quadrotor, gust_std: 0}", seed=seed)

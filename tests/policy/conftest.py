@@ -23,7 +23,7 @@ def mission_tree(path: Path) -> dict:
 
 
 def numpy_mlp(params: np.ndarray, layers, obs: np.ndarray, activation: str = "tanh") -> np.ndarray:
-    """SPEC §5 in float64: per layer W (out x in, row-major) then b; activation on every layer."""
+    """The network of docs/observations.md in float64: per layer W (out x in, row-major) then b; activation on every layer."""
     x = obs.astype(np.float64)
     offset = 0
     for n_in, n_out in zip(layers[:-1], layers[1:]):

@@ -1,4 +1,4 @@
-"""The engine's MLP (SPEC §5) against a numpy reference; shapes, parameter counts and initialization."""
+"""The engine's MLP (docs/observations.md, The network) against a numpy reference; shapes, parameter counts and initialization."""
 
 import numpy as np
 import pytest

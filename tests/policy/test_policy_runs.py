@@ -1,4 +1,4 @@
-"""Episodes driven by the neural autonomy: determinism, and the target-point mapping of SPEC §5."""
+"""Episodes driven by the neural autonomy: determinism, and the target-point mapping of docs/observations.md."""
 
 import numpy as np
 import pytest

@@ -24,7 +24,7 @@ constexpr double kPositionLimit = 1e6;
 constexpr const char* kActivationNames[3] = {"tanh", "relu", "linear"};
 // The policy precisions a mission may ask for (issue #21; docs/performance.md).
 constexpr const char* kPrecisionNames[2] = {"fp32", "bf16"};
-// What a neural group that names no policy runs, shared by all such groups: SPEC §5's network,
+// What a neural group that names no policy runs, shared by all such groups: the paper's network,
 // obs-200-200-50-outputs, tanh (the activation's default).
 constexpr const char* kDefaultPolicyName = "default";
 constexpr int kDefaultPolicyHidden[3] = {200, 200, 50};

@@ -55,7 +55,7 @@ struct PackedLayer {
 // Sizes `layer` for an (out x in) layer; packing then writes in place.
 void size_layer(PackedLayer& layer, int in, int out);
 
-// Packs one layer of the SPEC §5 parameter layout: W (out x in, row-major), then b (out).
+// Packs one layer of the parameter layout (docs/observations.md): W (out x in, row-major), then b (out).
 void pack_layer(PackedLayer& layer, const float* params);
 
 // y_j = act(W x_j + b) for the n columns x[j] (in floats each) into y[j] (panels * kPanel floats each).

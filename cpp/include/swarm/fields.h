@@ -1,7 +1,7 @@
 // Field tables: each config struct of config.h lists its fields once, beside its members, in the order a
 // mission writes them. The bindings walk a table both ways: they fill the struct from the dict Python
 // passes (cpp/bindings/mission.cc), and they export the table as the mission schema Python validates
-// against and builds its typed spec from (_core.MISSION_SCHEMA, python/swarm/mission/schema.py). A field
+// against and builds its typed spec from (_core.MISSION_SCHEMA, python/swarm_evolve/mission/schema.py). A field
 // is joined to its member by a pointer the compiler checks, not by string keys repeated across languages.
 #pragma once
 

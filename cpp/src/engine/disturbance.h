@@ -1,6 +1,6 @@
-// Disturbances for motion models (SPEC §2, paper: "wind and control noise, additive Gaussian"):
+// Disturbances for motion models (docs/models.md; the paper: "wind and control noise, additive Gaussian"):
 //  - wind: a mean vector plus a gust. With gust_tau = 0 the gust is one Gaussian draw per episode (the
-//    SPEC default: "a wind vector per episode"); with gust_tau > 0 it is a first-order Gauss-Markov
+//    by default a wind vector per episode); with gust_tau > 0 it is a first-order Gauss-Markov
 //    process g' = -g / tau + sigma sqrt(2 / tau) w, advanced once per step with its exact discretization
 //    g <- a g + sigma sqrt(1 - a^2) n, a = exp(-dt / tau), so its stationary spread is sigma.
 //  - actuator noise: Gaussian, sigma = actuator_noise * (max - min) of each actuator, added to the

@@ -7,7 +7,7 @@
 namespace swarm {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kGravity = 9.81;  // m/s^2 (SPEC §0)
+constexpr double kGravity = 9.81;  // m/s^2, standard gravity (docs/models.md, Frames)
 
 inline double deg2rad(double deg) { return deg * kPi / 180.0; }
 

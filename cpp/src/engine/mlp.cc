@@ -135,7 +135,7 @@ void link_policies(Model& m) {
 }
 
 // The fp32 layers take the columns in blocks of at most this many, each through the whole network before
-// the next: a block's hidden activations (2 x 208 floats a column for SPEC §5's network, 80 KiB for 48)
+// the next: a block's hidden activations (2 x 208 floats a column for the paper's network, 80 KiB for 48)
 // then stay in L2 beside the weights (305 KiB), which every column tile streams. Layer by layer, the
 // 400 columns of a 16-episode rollout had 0.7 MB of them, which pushed the weights out to L3.
 constexpr int kBlockColumns = 48;

@@ -1,5 +1,5 @@
 // Policy networks: compiling their shapes, seeded initialization, and the batched forward pass of the
-// policy stage (SPEC §5). Parameters are one flat float32 vector, layer by layer: the weight matrix
+// policy stage (docs/observations.md, The network). Parameters are one flat float32 vector, layer by layer: the weight matrix
 // (out x in, row-major), then the bias (out).
 #pragma once
 
@@ -36,11 +36,11 @@ void link_policies(Model& model);
 void size_policy_buffers(const PolicyNet& net, PolicyBuffers& buffers);
 void size_policy_scratch(const PolicyNet& net, int columns, PolicyScratch& scratch);
 
-// The network with parameters `values` (SPEC §5 layout, of its size), packed and with scratch for `columns`
+// The network with parameters `values` (docs/observations.md's layout, of its size), packed and with scratch for `columns`
 // columns: a forward outside any episode (Model.policy_forward, the timing hook).
 PolicyBuffers standalone_policy(const PolicyNet& net, const float* values, int columns);
 
-// Packs a network's parameters (SPEC §5 layout, checked size) into its sized layers.
+// Packs a network's parameters (docs/observations.md's layout, checked size) into its sized layers.
 void pack_policy(std::vector<PackedLayer>& layers, const float* values);
 
 // Packs an episode's parameters for network `net`; throws std::invalid_argument on a size mismatch.

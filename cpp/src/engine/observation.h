@@ -1,4 +1,4 @@
-// The sense stage and the 102 observations of SPEC §4 (layout: docs/observations.md, obs_version 1).
+// The sense stage and the 102 observations of the paper (layout: docs/observations.md, obs_version 1).
 // Observations are computed only for live agents of groups whose autonomy observes (Autonomy::observes),
 // into the agent's column of data.obs, where the policy stage reads them and Python sees them.
 #pragma once

@@ -93,7 +93,7 @@ void reset(const Model& m, Data& d, uint64_t seed) {
   d.controller_state.setZero();
   d.autonomy_state.setZero();
   d.weapon_state.setZero();
-  d.health.setConstant(1.0);  // SPEC §8: one hit point unless a weapon plugin sets otherwise
+  d.health.setConstant(1.0);  // the paper's one hit point (docs/weapons.md), unless a weapon plugin sets otherwise
   d.controls.setZero();
   const double extent = spawn_extent(m);
   for (size_t gi = 0; gi < m.groups.size(); ++gi) {

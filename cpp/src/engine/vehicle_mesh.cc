@@ -1,4 +1,4 @@
-// Vehicle wireframes and the presented-area geometry of SPEC §8. See vehicle_mesh.h for frames.
+// Vehicle wireframes and the presented-area geometry of docs/weapons.md. See vehicle_mesh.h for frames.
 #include "engine/vehicle_mesh.h"
 
 #include <algorithm>
@@ -22,7 +22,7 @@ struct MeshBuilder {
   }
 };
 
-// 20 vertices, 23 triangles. Dimensions: SPEC §2 (b = 2.8956 m, c = 0.18994 m) and a 1.8 m fuselage.
+// 20 vertices, 23 triangles. Dimensions: the Aerosonde of Beard & McLain, app. E (b = 2.8956 m, c = 0.18994 m) and a 1.8 m fuselage.
 void build_fixed_wing(VehicleMesh& m) {
   MeshBuilder b{m};
   // Fuselage: nose and tail points joined to a diamond ring 0.2 m across just ahead of the wing's

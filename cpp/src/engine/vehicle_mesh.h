@@ -1,5 +1,5 @@
 // Vehicle wireframes: one small triangle mesh per vehicle type, the shape that weapons see (presented
-// area, SPEC §8) and mid-air collisions test (SPEC §9).
+// area, docs/weapons.md) and mid-air collisions test (midair_fcl).
 //
 // Body frame FLU: x forward (nose), y left, z up; origin at the vehicle's reference point (data.pos).
 // Posing follows the engine's published attitude (plugins/motion/rigid_body.h, simple_aircraft.cc):
@@ -38,9 +38,9 @@ struct VehicleMesh {
 // for simple_quadrotor and quadrotor, an octahedron for anything else.
 VehicleShape vehicle_shape(const std::string& motion_name);
 
-// Fixed-wing: span 2.9 m (the Aerosonde's b = 2.8956 m, SPEC §2), length 1.8 m: a diamond-section
+// Fixed-wing: span 2.9 m (the Aerosonde's b = 2.8956 m, Beard & McLain app. E), length 1.8 m: a diamond-section
 // fuselage 0.2 m deep, a wing of chord 0.19 m and 12% thickness, a flat tailplane and fin.
-// Quadcopter: "+" layout, rotor hubs at arm 0.175 m (SPEC §2) with 0.15 m rotor diamonds, tip to tip
+// Quadcopter: "+" layout, rotor hubs at arm 0.175 m (SCRIMMAGE's Multirotor) with 0.15 m rotor diamonds, tip to tip
 // 0.5 m, and a body octahedron 0.2 m across and 0.16 m tall.
 // Octahedron: vertices at +-radius on each body axis (the sphere-like fallback).
 VehicleMesh vehicle_mesh(VehicleShape shape, double radius);
@@ -59,7 +59,7 @@ Eigen::Vector3d nose_direction(double roll, double pitch, double yaw);
 double convex_hull_area(std::array<double, kMaxMeshVertices>& x, std::array<double, kMaxMeshVertices>& y, int n);
 
 // Area (m^2) of the convex hull of the mesh, posed by R, projected orthographically onto the plane
-// perpendicular to the unit line of sight `los` (SPEC §8). Translation does not change it.
+// perpendicular to the unit line of sight `los` (docs/weapons.md). Translation does not change it.
 double presented_area(const VehicleMesh& mesh, const Eigen::Matrix3d& R, const Eigen::Vector3d& los);
 
 }  // namespace swarm

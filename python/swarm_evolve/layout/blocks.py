@@ -1,6 +1,6 @@
 """The two kinds of block a member vector is cut into.
 
-A weights block is one network's flat parameter vector (SPEC §5 order), given to the engine as float32.
+A weights block is one network's flat parameter vector (docs/observations.md, The network: its order), given to the engine as float32.
 A gains block holds tunable plugin parameters. Each gain is stored in the vector *in units of its scale*
 (x = value / scale), so one σ perturbs every gain by a comparable relative amount and sits beside network
 weights of order 1; decoding multiplies by the scale and clips to the gain's bounds.

@@ -20,7 +20,7 @@ from .population import Population
 from .schedules import Schedule
 from .shaping import centered_ranks
 
-# Adam constants as in Kingma & Ba 2014 and SPEC §11.
+# Adam constants as in Kingma & Ba 2014 (Alg. 1), which the paper's Alg. 2 uses.
 ADAM_BETA1 = 0.9
 ADAM_BETA2 = 0.999
 ADAM_EPS = 1e-8

@@ -36,7 +36,7 @@ class TrainConfig:
     out: str
     algo: str = "es"
     iterations: int = 100
-    population: int = 300           # N (SPEC §11)
+    population: int = 300           # N (the paper's, Sec. IV-A)
     sigma: float | None = None      # σ; None: the algorithm's default (its class's DEFAULTS)
     lr: float | None = None         # α for ES, smoothing for CEM, step for GASS; None: the algorithm's default
     workers: int = field(default_factory=machine_cores)

@@ -1,15 +1,15 @@
-// `defender`: the paper's hand-crafted base defenders (SPEC §7).
+// `defender`: the paper's hand-crafted base defenders (docs/weapons.md).
 // Each defender gets a station near its team's base, drawn at reset from its own stream: horizontal
 // offset (dx, dy) inside the square |dx|, |dy| <= station_radius, altitude station_altitude + U(0, spread).
 // Without an enemy within engage_range it flies to and holds the station, facing the nearest enemy base
 // (where attackers come from). With one, it targets the closest live enemy, turns to face it, matches its
 // altitude (at least min_altitude) and requests fire every step; the weapon applies range, cone and
-// rate rules (SPEC §8).
+// rate rules (docs/weapons.md).
 //
 // Spread: defender k of a group of n takes the k-th of n equal-length arcs of the square's perimeter,
 // a uniform point s on that arc, and the station sqrt(u) * s. The n wedges from the base to the arcs
 // have equal area and tile the square, so the group covers every side of the base; with n = 1 the
-// station is uniform over the square, i.e. dx, dy ~ U(-R, R) as SPEC §7 states. (Each wedge is made of
+// station is uniform over the square, i.e. dx, dy ~ U(-R, R) as the paper's stations are drawn. (Each wedge is made of
 // triangles with apex at the base and far side on an edge at distance R; in (scale l, arc position s)
 // their area element is R * l dl ds, so l = sqrt(u) with s uniform is uniform in area.)
 //
@@ -117,7 +117,7 @@ class Defender final : public Autonomy {
 PluginInfo defender_info() {
   return {PluginKind::Autonomy,
           "defender",
-          "Base defender (SPEC §7): hold a random station around the own base; engage and fire at the closest enemy.",
+          "Base defender (the paper's): hold a random station around the own base; engage and fire at the closest enemy.",
           {
               tunable(float_param("station_radius", 200.0, "m", 0.0, 1e6, "station offsets dx, dy within +-station_radius of the base"), 200.0),
               float_param("station_altitude", 10.0, "m", 0.0, 1e5, "lowest station altitude"),

@@ -69,7 +69,7 @@ PluginInfo external_info() {
   return {PluginKind::Autonomy,
           "external",
           "Flies each agent from a command buffer written from Python between step_observe and step_advance "
-          "(swarm.Episode; swarm.env): a policy's 3 outputs, mapped as `neural` maps them, or direct heading, "
+          "(swarm_evolve.Episode; swarm_evolve.env): a policy's 3 outputs, mapped as `neural` maps them, or direct heading, "
           "altitude and speed commands. Its agents are observed like neural ones.",
           params,
           [](const Params& p) { return std::make_unique<External>(p); },

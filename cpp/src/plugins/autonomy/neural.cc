@@ -1,6 +1,6 @@
 // `neural`: the shared policy network of the paper. The sense stage has written this group's
 // observations and the policy stage has run the network over every agent that shares it; this plugin
-// only turns each agent's three outputs into commands (SPEC §5; plugins/autonomy/policy_commands.h).
+// only turns each agent's three outputs into commands (docs/observations.md; plugins/autonomy/policy_commands.h).
 #include "plugins/autonomy/policy_commands.h"
 #include "swarm/registry.h"
 

@@ -1,4 +1,4 @@
-// How a policy's three outputs become commands (SPEC §5), shared by `neural` (outputs from the engine's
+// How a policy's three outputs become commands (docs/observations.md), shared by `neural` (outputs from the engine's
 // network) and `external` (outputs written from Python), so the two fly an agent identically.
 #pragma once
 
@@ -70,7 +70,7 @@ inline ParamTable output_command_params() {
   return {
       float_param("speed", 25.0, "m/s", 0.0, 1e3, "cruise speed commanded with a target point"),
       choice_param("output_mapping", {"target_point", "public_code"}, kTargetPoint,
-                   "target_point: o is a point 100 m * o in the heading frame (SPEC §5); "
+                   "target_point: o is a point 100 m * o in the heading frame (the paper's); "
                    "public_code: heading pi*o0, altitude z+100*o1, speed |v|+10*o2"),
       float_param("hold_radius", 1.0, "m", 0.0, 100.0,
                   "target_point: a target this close (horizontally / vertically) holds the previous "

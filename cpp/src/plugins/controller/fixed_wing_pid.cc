@@ -1,4 +1,4 @@
-// `fixed_wing_pid`: the cascaded autopilot of SPEC §3 for fixed_wing_6dof, by successive loop closure
+// `fixed_wing_pid`: the cascaded autopilot of docs/models.md for fixed_wing_6dof, by successive loop closure
 // (Beard & McLain ch. 6: lateral autopilot §6.3, longitudinal §6.4):
 //   lateral:      course error (wrapped) -> desired roll (+-max_roll) -> aileron (roll PID, kd on the gyro
 //                 rate p; the integrator takes out the aileron a steady turn needs, so the bank settles on

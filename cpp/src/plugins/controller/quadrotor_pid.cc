@@ -1,4 +1,4 @@
-// `quadrotor_pid`: cascaded quadcopter controller for `quadrotor` (SPEC §3):
+// `quadrotor_pid`: cascaded quadcopter controller for `quadrotor` (docs/models.md):
 //   position -> desired velocity (P, speed-limited)  [with data.cmd.target; otherwise the velocity is
 //     cmd.speed along cmd.heading and the altitude error sets the climb rate]
 //   velocity -> desired acceleration (PID per ENU axis, derivative on the measurement)

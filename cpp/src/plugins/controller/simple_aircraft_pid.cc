@@ -1,6 +1,6 @@
 // `simple_aircraft_pid`: the public code's loops (SCRIMMAGE SimpleAircraftControllerPID), in our ENU
 // sign convention: the heading PID gives a desired roll, the altitude PID a desired pitch, and the rate
-// commands are the attitude errors; the speed PID gives thrust. Gains from SPEC §3.
+// commands are the attitude errors; the speed PID gives thrust. Gains from the paper's public code.
 #include "engine/math.h"
 #include "engine/pid.h"
 #include "swarm/data.h"

@@ -1,4 +1,4 @@
-// `simple_quadrotor_lqr`: the public code's LQR-style law for simple_quadrotor (SPEC §2):
+// `simple_quadrotor_lqr`: the public code's LQR-style law for simple_quadrotor (docs/models.md):
 // a_z = -k_z (z - z_d) - sqrt(2 k_z) w, yaw accel = -k_yaw wrap(yaw - yaw_d) - sqrt(2 k_yaw) yaw rate
 // (critically damped), a_fwd = clamp(v_sp - |v_xy|, +-a_max). With a goal point the set speed is 0 within
 // `stop_radius` of it and distance / `approach_time` beyond; otherwise it is the commanded speed.

@@ -1,5 +1,5 @@
 // `base_collision`: an agent whose path enters an enemy base sphere scores a base hit for its team and
-// dies (SPEC §9). Entering the own base, or an ally's, does nothing.
+// dies (the paper's rule). Entering the own base, or an ally's, does nothing.
 #include <algorithm>
 
 #include "engine/geometry.h"

@@ -1,4 +1,4 @@
-// `midair_fcl`: mid-air collisions between the posed vehicle wireframes (SPEC §9), with FCL.
+// `midair_fcl`: mid-air collisions between the posed vehicle wireframes (docs/weapons.md), with FCL.
 //
 // Broadphase: a sort-and-sweep over each live agent's path this step, along the wider horizontal axis of
 // the live agents (engine/sweep.h, as midair_sphere), then a

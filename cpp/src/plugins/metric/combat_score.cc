@@ -1,4 +1,4 @@
-// `combat_score`: the paper's score (SPEC §10), per team
+// `combat_score`: the paper's score (Sec. IV-A), per team
 //   J = w_kill * kills + w_base * enemy-base hits - w_dist * sum over surviving agents of the distance
 //       to the nearest enemy base - w_collision * own collisions (the public code's term, off by default).
 // The same sum over each entity group's own counts and survivors gives the group's share.

@@ -1,5 +1,5 @@
 // `fixed_wing_6dof`: the paper's "6DoF fixed-wing", the small-UAV rigid-body model of Beard & McLain,
-// Small Unmanned Aircraft (2012), with its Aerosonde coefficients (first-edition table, App. E; SPEC §2).
+// Small Unmanned Aircraft (2012), with its Aerosonde coefficients (first-edition table, App. E).
 //  - Rigid body in NED/FRD (§3.3): p' = R v; v' = -w x v + F / m; e' = 1/2 Omega(w) e;
 //    w' = J^-1 (M - w x J w), written with the Gamma constants of eq. 3.13 (J has the Jxz product).
 //  - Forces and moments (§4.2, eqs. 4.18-4.20): lift and drag in the stability frame rotated into the body
@@ -287,7 +287,7 @@ ParamTable fixed_wing_params() {
     return float_param(name, value, "", -1e3, 1e3, doc);
   };
   ParamTable t = {
-      float_param("mass", 13.5, "kg", 1e-3, 1e5, "mass (Aerosonde values of Beard & McLain, SPEC §2)"),
+      float_param("mass", 13.5, "kg", 1e-3, 1e5, "mass (Aerosonde values of Beard & McLain)"),
       float_param("Jx", 0.8244, "kg m^2", 1e-6, 1e5, "roll moment of inertia"),
       float_param("Jy", 1.135, "kg m^2", 1e-6, 1e5, "pitch moment of inertia"),
       float_param("Jz", 1.759, "kg m^2", 1e-6, 1e5, "yaw moment of inertia"),
@@ -295,7 +295,7 @@ ParamTable fixed_wing_params() {
       float_param("S", 0.55, "m^2", 1e-4, 1e4, "wing area"),
       float_param("b", 2.8956, "m", 1e-3, 1e3, "wing span"),
       float_param("c", 0.18994, "m", 1e-3, 1e3, "mean chord"),
-      float_param("rho", 1.225, "kg/m^3", 0.0, 10.0, "air density (SPEC §0)"),
+      float_param("rho", 1.225, "kg/m^3", 0.0, 10.0, "air density (sea level, standard atmosphere)"),
       float_param("oswald", 0.9, "", 0.05, 1.0, "Oswald efficiency e in C_L^2 / (pi e AR)"),
       coef("CL0", 0.28, "lift at zero alpha"), coef("CL_alpha", 3.45, "lift slope, 1/rad"),
       coef("CL_q", 0.0, "lift per q c / 2Va"),
@@ -316,7 +316,7 @@ ParamTable fixed_wing_params() {
       coef("Cn_da", 0.06, "yaw moment per aileron rad"), coef("Cn_dr", -0.032, "yaw moment per rudder rad"),
       float_param("stall_alpha_deg", 27.0, "deg", 1.0, 89.0, "alpha_0 of the stall blend (Beard & McLain 4.10)"),
       float_param("stall_sharpness", 50.0, "", 1.0, 1e3, "M of the stall blend"),
-      float_param("max_thrust", 50.0, "N", 0.0, 1e5, "static thrust: T = throttle * min(this, eta P / Va) (SPEC §2)"),
+      float_param("max_thrust", 50.0, "N", 0.0, 1e5, "static thrust: T = throttle * min(this, eta P / Va)"),
       float_param("engine_power", 1000.0, "W", 0.0, 1e7, "engine shaft power P at full throttle"),
       float_param("prop_efficiency", 0.75, "", 0.0, 1.0, "propeller efficiency eta: thrust power / shaft power"),
       float_param("max_aileron_deg", 30.0, "deg", 0.0, 90.0, "aileron deflection limit"),

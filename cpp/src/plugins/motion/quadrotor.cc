@@ -1,4 +1,4 @@
-// `quadrotor`: the paper's "quadcopter, 12 states" with SCRIMMAGE's Multirotor rotor model (SPEC §2).
+// `quadrotor`: the paper's "quadcopter, 12 states" with SCRIMMAGE's Multirotor rotor model (docs/models.md).
 // NED world, FRD body, four rotors in "+" layout at arm length l:
 //   rotor thrust T_i = c_T w_i^2 along -z_body, reaction torque -+c_Q w_i^2 about z_body;
 //   p' = v;  m v' = m g e3 + R (0, 0, -sum T_i) - 1/2 c_D |v_r| v_r   (v_r = v - wind, air-relative);
@@ -7,7 +7,7 @@
 // Rotor speeds follow their commands at once (no motor lag), clamped to [min_rotor, max_rotor]: min_rotor
 // is the motors' in-flight idle, not off (unlike SCRIMMAGE's Multirotor, where a command below it stops
 // the rotor): an ESC keeps its motor spinning in flight, since a restart takes far longer than a step.
-// Actuator noise defaults to 0.2% of the rotor range (1.7 rad/s), not the SPEC's 2%: 2% shook the hover
+// Actuator noise defaults to 0.2% of the rotor range (1.7 rad/s), not the 2% of the other models: 2% shook the hover
 // attitude by 8-10 deg RMS, 0.2% gives ~1 deg. A motor lag would not have filtered it: the noise is held
 // for a 0.1 s step, so its power lies at the attitude loop's few rad/s, far below a motor's 1/tau
 // (20-50 rad/s), where a lag passes it (docs/models.md).

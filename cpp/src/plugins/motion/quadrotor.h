@@ -1,5 +1,5 @@
 // The motion-state layout and physical defaults of `quadrotor`, shared with quadrotor_pid (whose mixer
-// inverts the same rotor model). Defaults: SCRIMMAGE's Multirotor (SPEC §2).
+// inverts the same rotor model). Defaults: SCRIMMAGE's Multirotor (docs/models.md).
 #pragma once
 
 #include <string>

@@ -1,7 +1,7 @@
 // `simple_aircraft`: the kinematic aircraft the paper's public code flew (SCRIMMAGE SimpleAircraft).
 // State [x, y, z, roll, pitch, yaw, V] (z up); controls [roll-rate cmd u_roll, pitch-rate cmd u_pitch,
 // thrust]. x' = V cos(pitch) cos(yaw), y' = V cos(pitch) sin(yaw), z' = V sin(pitch),
-// roll' = u_roll / 2, pitch' = u_pitch / 2, yaw' = (V / L) tan(roll), V' = thrust / m  (SPEC §2).
+// roll' = u_roll / 2, pitch' = u_pitch / 2, yaw' = (V / L) tan(roll), V' = thrust / m  (the paper's public code).
 #include <cmath>
 
 #include "engine/math.h"

@@ -1,6 +1,6 @@
 // `simple_quadrotor`: the kinematic quadcopter of the paper's public code (SCRIMMAGE SimpleQuadrotor).
 // State [x, y, z, u (forward speed), w (climb rate), yaw, yaw rate]; controls [forward acceleration,
-// vertical acceleration, yaw acceleration]. It moves along its yaw; speeds are clamped (SPEC §2).
+// vertical acceleration, yaw acceleration]. It moves along its yaw; speeds are clamped (docs/models.md).
 #include <cmath>
 
 #include "engine/math.h"

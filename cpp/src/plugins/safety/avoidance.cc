@@ -1,4 +1,4 @@
-// `avoidance`: the paper's safety logic (SPEC §6), run between autonomy and controller, editing the
+// `avoidance`: the paper's safety logic (docs/weapons.md), run between autonomy and controller, editing the
 // command columns in place, in this priority:
 //   1. ground: altitude below ground_altitude, or projected below it within ground_horizon seconds
 //      (z + horizon * vz < ground_altitude) -> climb to at least climb_altitude, holding the current heading;
@@ -8,7 +8,7 @@
 //      down no lower than min_altitude);
 //   3. otherwise the autonomy's command stands.
 // When it overrides it clears has_target, so target-seeking controllers (simple_quadrotor_lqr) follow
-// heading and altitude. Firing (cmd.fire) is never touched: SPEC §6 "firing decisions are not affected".
+// heading and altitude. Firing (cmd.fire) is never touched: the paper's firing decisions are not affected by it.
 //
 // Neighbour search: one range scan per agent on the sense stage's spatial index, O(1) at fixed density.
 #include <algorithm>
@@ -80,7 +80,7 @@ class Avoidance final : public Safety {
 PluginInfo avoidance_info() {
   return {PluginKind::Safety,
           "avoidance",
-          "Safety logic (SPEC §6): climb away from the ground, else steer away from the nearest agent within range.",
+          "Safety logic (the paper's): climb away from the ground, else steer away from the nearest agent within range.",
           {
               float_param("ground_altitude", 5.0, "m", -1e5, 1e5, "climb when below this altitude, or projected below it"),
               tunable(float_param("ground_horizon", 3.0, "s", 0.0, 1e4, "projection time for the ground check (z + horizon * vz)"), 3.0),

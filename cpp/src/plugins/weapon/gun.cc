@@ -1,4 +1,4 @@
-// `gun`: the paper's nose-cone weapon (SPEC §8). An agent whose autonomy set cmd.fire fires at the
+// `gun`: the paper's nose-cone weapon (docs/weapons.md). An agent whose autonomy set cmd.fire fires at the
 // nearest live enemy (an agent of a team its own fights: allies are never targets) inside range R and inside a cone of half-angle `cone_half_angle_deg` about its
 // nose, at most `rate` shots per second and `ammo` rounds per episode. The hit is drawn from the
 // SHOOTER's stream (data.agent_rng), so adding agents elsewhere never changes another agent's luck.
@@ -11,7 +11,7 @@
 //   noisy_cone (the paper's public code): aim = shooter (pitch, yaw) + N(0, aim_noise^2) each; the shot
 //     hits when the line of sight lies within half of the full width w(d) = cone_width * exp(-d / decay)
 //     of the noisy aim in azimuth AND in elevation. Comparing the two axes separately is what reproduces
-//     SPEC §8's quoted hit rates for a target dead ahead (0.98 at 10 m, 0.56 at 50 m, 0.11 at 100 m).
+//     The public code's quoted hit rates for a target dead ahead (0.98 at 10 m, 0.56 at 50 m, 0.11 at 100 m).
 //
 // Per-agent state (weapon_state column): 0 = rounds left, 1 = earliest time of the next shot (s).
 // The weapon stage runs after motion, on this step's poses. Groups fire in group order and a kill removes
@@ -133,7 +133,7 @@ class Gun final : public Weapon {
 PluginInfo gun_info() {
   return {PluginKind::Weapon,
           "gun",
-          "Nose-cone gun (SPEC §8): fires at the nearest enemy in range and cone; presented-area or noisy-cone hits.",
+          "Nose-cone gun (the paper's): fires at the nearest enemy in range and cone; presented-area or noisy-cone hits.",
           {
               float_param("range", 100.0, "m", 0.0, 1e6, "maximum range R"),
               float_param("cone_half_angle_deg", 7.5, "deg", 0.0, 180.0, "half-angle of the firing cone about the nose"),
