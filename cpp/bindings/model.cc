@@ -68,17 +68,23 @@ class WeightIds {
   std::vector<std::pair<const float*, uint64_t>> seen_;
 };
 
+// The plugin slots of an entity group (GroupConfig's plugin fields), which a gain may name.
+constexpr PluginKind kSlots[] = {PluginKind::Motion, PluginKind::Controller, PluginKind::Autonomy,
+                                 PluginKind::Safety, PluginKind::Weapon};
+
 std::vector<TunedParam> tuned_params(const std::vector<Gain>& gains) {
   std::vector<TunedParam> out;
   for (const auto& [entity, slot, name, value] : gains) {
     TunedParam p{entity, PluginKind::Motion, name, value};
     bool known = false;
-    for (PluginKind kind : {PluginKind::Motion, PluginKind::Controller, PluginKind::Autonomy, PluginKind::Safety,
-                            PluginKind::Weapon})
+    std::string slots;
+    for (PluginKind kind : kSlots) {
       if (slot == plugin_kind_name(kind)) p.slot = kind, known = true;
+      slots += (slots.empty() ? "" : ", ") + std::string(plugin_kind_name(kind));
+    }
     if (!known)
       throw std::invalid_argument("entities[" + std::to_string(entity) + "]." + slot + "." + name + ": '" + slot +
-                                  "' is not a plugin slot (controller, autonomy, safety, weapon)");
+                                  "' is not a plugin slot (" + slots + ")");
     out.push_back(std::move(p));
   }
   return out;

@@ -31,7 +31,7 @@ class GainTarget:
     """One plugin parameter of one entity group: entities[entity].<slot>.<param>."""
 
     entity: int
-    slot: str   # motion | controller | autonomy | safety | weapon
+    slot: str   # the group's plugin field: one of mission.schema.SLOTS
     param: str
 
     def key(self) -> str:

@@ -135,17 +135,23 @@ def _entity(ctx: Context, node, path: tuple, team_names: list[str], policy_names
                        "one of " + ", ".join(policy_names) if policy_names else "a policy defined under 'policies'",
                        options=policy_names, value=raw["policy"])
     spawn = SpawnSpec(**section(ctx, raw["spawn"], path + ("spawn",), SPAWN, "spawn"))
-    motion = plugin(ctx, raw["motion"], path + ("motion",), "motion")
-    motion_info = registry.find("motion", motion.name)
-    default_controller = motion_info.pairs_with[0] if motion_info.pairs_with else None
-    controller_node = raw["controller"] if raw["controller"] is not None else {"plugin": default_controller}
-    controller = plugin(ctx, controller_node, path + ("controller",), "controller", default_controller)
-    if motion.name not in registry.find("controller", controller.name).pairs_with:
-        raise ctx.fail(path + ("controller", "plugin"), f"controller '{controller.name}' cannot drive motion '{motion.name}'",
-                       "one of " + ", ".join(c.name for c in registry.plugins()
-                                             if c.kind == "controller" and motion.name in c.pairs_with))
-    autonomy = plugin(ctx, raw["autonomy"], path + ("autonomy",), "autonomy")
-    safety = None if raw["safety"] is None else plugin(ctx, raw["safety"], path + ("safety",), "safety")
-    weapon = None if raw["weapon"] is None else plugin(ctx, raw["weapon"], path + ("weapon",), "weapon")
-    return EntitySpec(**{**raw, "spawn": spawn, "motion": motion, "controller": controller, "autonomy": autonomy,
-                         "safety": safety, "weapon": weapon})
+    # The group's plugin slots, in the engine's table order (motion before the controller it pairs with).
+    # A slot left out is none, but for the controller: the motion model's own; required ones section() checked.
+    plugins = {}
+    for field in ENTITY:
+        if field.kind != "plugin":
+            continue
+        where, given = path + (field.name,), raw[field.name]
+        if field.name != "controller":
+            plugins[field.name] = None if given is None else plugin(ctx, given, where, field.plugin_kind)
+            continue
+        motion = plugins["motion"].name
+        pairs = registry.find("motion", motion).pairs_with
+        default = pairs[0] if pairs else None
+        controller = plugin(ctx, given if given is not None else {"plugin": default}, where, field.plugin_kind, default)
+        if motion not in registry.find("controller", controller.name).pairs_with:
+            raise ctx.fail(where + ("plugin",), f"controller '{controller.name}' cannot drive motion '{motion}'",
+                           "one of " + ", ".join(c.name for c in registry.plugins()
+                                                 if c.kind == "controller" and motion in c.pairs_with))
+        plugins[field.name] = controller
+    return EntitySpec(**{**raw, "spawn": spawn, **plugins})
