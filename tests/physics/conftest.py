@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from physics_helpers import fly
+from tests.physics.physics_helpers import fly
 
 
 @pytest.fixture

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from physics_helpers import fly
+from tests.physics.physics_helpers import fly
 
 MODELS = {
     "fixed_wing.yaml": "entities.0.autonomy={plugin: waypoints, points: [[2000, 2000, 250]]}",

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from physics_helpers import fly
+from tests.physics.physics_helpers import fly
 
 UP_DOWN = "entities.0.autonomy={plugin: waypoints, points: [[0, 0, 0], [0, 0, 400]], loop: true, capture_radius: 30}"
 FAR_AND_HIGH = "entities.0.autonomy={plugin: waypoints, points: [[300, 0, 0], [0, 300, 300]], loop: true}"

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from physics_helpers import G, wrap
+from tests.physics.physics_helpers import G, wrap
 
 
 def waypoint(x, y, z, **extra):

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from physics_helpers import G
+from tests.physics.physics_helpers import G
 from swarm_evolve import registry
 
 P = {p.name: p.default_value for p in registry.find("motion", "fixed_wing_6dof").params}

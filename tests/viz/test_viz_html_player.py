@@ -14,7 +14,7 @@ import zlib
 import numpy as np
 import pytest
 
-from browser import Browser, player_state, screenshot
+from tests.viz.browser import Browser, player_state, screenshot
 from swarm_evolve.viz import render
 from swarm_evolve.viz.scene import make_layout
 

@@ -10,7 +10,7 @@ import re
 import numpy as np
 import pytest
 
-from browser import Browser, player_state, screenshot
+from tests.viz.browser import Browser, player_state, screenshot
 from swarm_evolve.viz import make_synthetic_replay, render, validate_replay
 from swarm_evolve.viz.scene import build_scene, fit_view, make_layout
 

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from acmi_reader import read_acmi, read_text
+from tests.viz.acmi_reader import read_acmi, read_text
 from swarm_evolve.viz import render
 from swarm_evolve.viz.tacview import DEFAULT_ORIGIN, EARTH_RADIUS
 
