@@ -80,7 +80,7 @@ SAN_ENV = LD_PRELOAD="$$($(CXX) -print-file-name=libasan.so) $$($(CXX) -print-fi
 	UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # The policy-file fuzzer is left out: it parses files in Python in forked children under an RLIMIT_AS,
 # and ASan's shadow memory (terabytes of reserved address space) cannot start under any such limit.
-SAN_TESTS := tests/engine tests/combat tests/physics tests/policy --ignore=tests/policy/test_policy_fuzz.py
+SAN_TESTS := tests/engine tests/combat tests/physics tests/policy --ignore=tests/policy/test_fuzz.py
 
 sanitize: debs
 	[ -x $(SAN_VENV)/bin/python ] || ($(PYTHON) -m venv $(SAN_VENV) && $(SAN_VENV)/bin/pip install -q \

@@ -91,7 +91,7 @@ void to_bf16_rows(DenseKernel kernel, const float* const* x, int n, int in, int 
 // (fp32: the fp32 kernel's vector FMA as this build compiles it); `kernel` must be available.
 double peak_gflops(DenseKernel kernel, double seconds);
 
-// tanh on one float, as dense_forward computes it (within 4 ulp; tests/policy/test_policy_mlp.py).
+// tanh on one float, as dense_forward computes it (within 4 ulp; tests/policy/test_mlp.py).
 float dense_tanh(float x);
 
 }  // namespace swarm
