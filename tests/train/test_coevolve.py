@@ -274,3 +274,71 @@ def test_killed_coevolution_resumes_bit_for_bit(pool_run, tmp_path):
         for key in b.files:
             if key != "wall_time":
                 assert np.array_equal(a[key], b[key]), key
+
+
+# -- a co-evolved side does what a solo run does ----------------------------------------------------------
+def test_coevolved_policies_carry_how_they_were_trained_and_tensorboard_logs_both_teams(tmp_path):
+    pytest.importorskip("tensorboardX")
+    from swarm_evolve import build_info, load_mission
+    from swarm_evolve.mission.dump import content_hash
+    from tests.train.test_telemetry import read_scalars
+
+    out = tmp_path / "run"
+    rows = Coevolver(config(out, POOL, iterations=2, workers=1), progress=False, tensorboard=True).run()
+    for team, other in (("blue", "red"), ("red", "blue")):
+        for name in ("best.npz", "latest.npz"):
+            meta = policy_files.load(out / team / name).metadata
+            assert meta["mission_sha256"] == content_hash(load_mission(MISSION)), (team, name)
+            assert meta["commit"] == build_info.COMMIT and meta["algo"] == "es" and meta["team"] == team
+            assert meta["settings"]["population"] == 6 and meta["settings"]["seed"] == 5
+            assert meta["coevolve"] == {"opponent": other, "pool_prob": 0.5, "pool_every": 1, "pool_size": 2,
+                                        "pool_sampling": "recent"}
+        assert policy_files.load(out / team / "latest.npz").metadata["iterations"] == 2
+        scalars = read_scalars(out / team / "tensorboard")
+        assert [v for _, v in scalars["run/win_rate"]] == pytest.approx([r["win_rate"] for r in rows[team]])
+        assert [v for _, v in scalars["train/median"]] == pytest.approx([r["train_median"] for r in rows[team]])
+
+
+def test_a_coevolved_team_starts_from_a_file_and_takes_block_settings(pool_run, tmp_path):
+    from swarm_evolve.optim.blockwise import Blockwise
+
+    reference, _ = pool_run
+    start = policy_files.load(reference / "blue" / "best.npz").params.astype(np.float64)
+    run = Coevolver(config(tmp_path / "run", init={"blue": str(reference / "blue" / "best.npz")},
+                           blocks={"red_net": {"algo": "cem", "sigma": 0.2}}), progress=False)
+    blue, red = run.sides
+    assert np.array_equal(blue.optimizer.mean, start)
+    assert np.array_equal(red.optimizer.mean, policy_layout(Simulator(MISSION), "red_net").initial())
+    assert blue.optimizer.name == "es" and isinstance(red.optimizer, Blockwise)
+    (name, part), = red.optimizer.parts
+    assert (name, part.name) == ("red_net", "cem") and np.all(part.state.sigma == 0.2)
+    rows = run.run()
+    assert [r["iteration"] for r in rows["red"]] == [1, 2, 3, 4]
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--coevolve", "--init", "x.npz"], "expected TEAM=FILE"),
+    (["--coevolve", "--init", "green=x.npz"], "'green' is no co-evolved team"),
+    (["--coevolve", "--backend", "ray", "--deadline", "5"], "takes no --deadline"),
+    (["--coevolve", "-O", "optimize={weights: [{policy: blue_net}]}"], "declares one member scored by one team"),
+    (["--coevolve", "--config", "BLOCKS"], "blocks.attack: co-evolution trains the networks blue_net, red_net"),
+    (["--init", "blue=x.npz", "--init", "red=y.npz"], "a solo run starts from one file"),
+])
+def test_what_a_coevolved_side_cannot_do_is_refused_in_one_line(tmp_path, args, message):
+    blocks = tmp_path / "blocks.yaml"
+    blocks.write_text("blocks: {attack: {lr: 0.1}}\n")
+    args = [str(blocks) if a == "BLOCKS" else a for a in args]
+    done = cli("swarm-evolve", MISSION, "--out", str(tmp_path / "run"), "--iterations", "1", "--population", "4",
+               "--quiet", *args)
+    assert done.returncode == 2 and message in done.stderr and "Traceback" not in done.stderr, done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1
+    assert not (tmp_path / "run").exists()  # refused before anything was written
+
+
+def test_cli_coevolve_starts_a_team_from_a_file(pool_run, tmp_path):
+    reference, _ = pool_run
+    out = tmp_path / "run"
+    done = cli("swarm-evolve", MISSION, "--coevolve", "--out", str(out), "--iterations", "1", "--population", "4",
+               "--sigma", "0.1", "--test-every", "0", "--init", f"red={reference / 'red' / 'best.npz'}", "--quiet")
+    assert done.returncode == 0, done.stderr
+    assert json.loads((out / "config.json").read_text())["init"] == {"red": str(reference / "red" / "best.npz")}

@@ -39,8 +39,8 @@ def untimed(rows):
 def test_the_sections_blocks_train_each_with_its_own_optimizer_and_resume_bit_for_bit(tmp_path):
     mission = mixed_mission(tmp_path)
     trainer = Trainer(config(mission, tmp_path / "ref"), progress=False)
-    assert isinstance(trainer.optimizer, Blockwise)
-    assert [(n, o.name) for n, o in trainer.optimizer.parts] == [("attack@0", "es"), ("attack@1", "es"),
+    assert isinstance(trainer.sides[0].optimizer, Blockwise)
+    assert [(n, o.name) for n, o in trainer.sides[0].optimizer.parts] == [("attack@0", "es"), ("attack@1", "es"),
                                                                 ("gains", "gass")]
     reference = trainer.run()
     first = Trainer(config(mission, tmp_path / "run", iterations=1), progress=False).run()
@@ -62,7 +62,7 @@ def test_the_config_sets_blocks_and_overrides_the_section(tmp_path):
     mission = mixed_mission(tmp_path)
     trainer = Trainer(config(mission, tmp_path / "run", blocks={"gains": {"lr": 0.25}, "attack": {"algo": "cem"}}),
                       progress=False)
-    parts = dict(trainer.optimizer.parts)
+    parts = dict(trainer.sides[0].optimizer.parts)
     assert parts["gains"].name == "gass" and parts["gains"].lr_schedule(0) == 0.25  # section's algo, config's lr
     assert parts["attack@0"].name == "cem" and parts["attack@1"].name == "cem"    # a policy covers its copies
     assert all(o.mirrored for o in parts.values())                                 # the run's (es) mirroring
@@ -70,7 +70,7 @@ def test_the_config_sets_blocks_and_overrides_the_section(tmp_path):
 
 def test_without_block_settings_the_run_is_one_optimizer(tmp_path):
     trainer = Trainer(config(str(TUNED), tmp_path / "run"), progress=False)
-    assert trainer.optimizer.name == "es"
+    assert trainer.sides[0].optimizer.name == "es"
 
 
 @pytest.mark.parametrize("blocks, fragment", [
@@ -117,7 +117,7 @@ def test_a_member_file_starts_a_run(tmp_path):
     Trainer(config(mission, tmp_path / "a", iterations=1, test_every=0), progress=False).run()
     best = tmp_path / "a" / "best.npz"
     trainer = Trainer(config(mission, tmp_path / "b", init=str(best)), progress=False)
-    assert np.array_equal(trainer.optimizer.mean, load_member(best, trainer.target.layout))
+    assert np.array_equal(trainer.sides[0].optimizer.mean, load_member(best, trainer.target.layout))
 
 
 def test_per_agent_copies_train_and_their_best_is_a_member_file_swarm_run_flies(tmp_path, capsys):

@@ -8,7 +8,7 @@ import sys
 from swarm_evolve.cli.common import UserError, add_version, guarded, stop_on_sigterm
 
 _KEYS = ("algo", "iterations", "population", "sigma", "lr", "workers", "out", "seed", "episodes_per_sample",
-         "test_every", "test_episodes", "policy", "team", "init", "backend", "address", "deadline")
+         "test_every", "test_episodes", "policy", "team", "backend", "address", "deadline")
 
 
 def _defaults(key: str) -> str:
@@ -64,7 +64,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--policy", help="policy block to train (default: the mission's only one; a mission with an "
                                          "optimize section declares its own member)")
     parser.add_argument("--team", help="team whose score is the fitness (default: the one running the policy)")
-    parser.add_argument("--init", metavar="POLICY.npz", help="start from this policy file (e.g. a best.npz)")
+    parser.add_argument("--init", action="append", metavar="[TEAM=]POLICY.npz",
+                        help="start from this policy or member file (e.g. a best.npz); with --coevolve, "
+                             "TEAM=FILE, once per team that does not start from scratch")
     parser.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
                         help="algorithm option, e.g. --option elite_frac=0.1 (repeatable)")
     coevolve = parser.add_argument_group("co-evolution", "train both teams' policies at once (paper Sec. IV-B)")
@@ -112,12 +114,28 @@ def _options(items: list[str]) -> dict:
 _COEVOLVE_KEYS = ("coevolve", "pool_prob", "pool_every", "pool_size", "pool_sampling")
 
 
+def _init(items: list[str], coevolve: bool):
+    """--init: one file for a solo run; TEAM=FILE per team for co-evolution."""
+    if not coevolve:
+        if len(items) > 1:
+            raise UserError(f"--init given {len(items)} times; a solo run starts from one file")
+        return items[0]
+    inits = {}
+    for item in items:
+        team, sep, path = item.partition("=")
+        if not sep or not team or not path:
+            raise UserError(f"--init {item}: --coevolve starts each team on its own; expected TEAM=FILE")
+        inits[team] = path
+    return inits
+
+
 def _coevolve(config, pool_values: dict, args) -> int:
     from swarm_evolve.train.coevolve import CoevolveConfig, Coevolver
     from swarm_evolve.train.opponent_pool import PoolConfig
 
     pool = PoolConfig(**{key[len("pool_"):]: value for key, value in pool_values.items()})
-    rows = Coevolver(CoevolveConfig(config, pool), resume=args.resume, progress=not args.quiet).run()
+    rows = Coevolver(CoevolveConfig(config, pool), resume=args.resume, progress=not args.quiet,
+                     tensorboard=args.tensorboard).run()
     if not any(rows.values()):
         print(f"{config.out} already has {config.iterations} iterations; nothing to do")
         return 0
@@ -162,6 +180,8 @@ def train_main(argv: list[str]) -> int:
                 values = resume_values(values, values["out"])
                 # A co-evolution run's config.json holds its pool settings too; those given now win.
                 coevolve = {**{key: values.pop(key) for key in _COEVOLVE_KEYS if key in values}, **coevolve}
+            if args.init:
+                values["init"] = _init(args.init, bool(coevolve.get("coevolve")))
             config = from_mapping(values, args.config or "swarm-evolve")
             if coevolve.pop("coevolve", False):
                 return _coevolve(config, coevolve, args)

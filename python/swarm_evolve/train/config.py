@@ -22,6 +22,10 @@ class ConfigError(ValueError):
     """A training setting is invalid; the message names the key and what was expected."""
 
 
+class TrainError(ValueError):
+    """The run cannot start: the mission, the folder or the settings do not allow it."""
+
+
 def machine_cores() -> int:
     """The cores this process may run on (its CPU affinity, which containers and taskset narrow)."""
     try:
@@ -46,7 +50,7 @@ class TrainConfig:
     test_episodes: int = 10
     policy: str = ""                # which policy block to train; default: the mission's only one
     team: str = ""                  # whose score is the fitness; default: the only team running the policy
-    init: str = ""                  # policy file to start from; default: the network's seeded initialisation
+    init: str | dict = ""           # policy or member file to start from ({team: file} co-evolving); "": seeded
     overrides: tuple[str, ...] = ()
     options: dict = field(default_factory=dict)  # algorithm-specific options, e.g. {"elite_frac": 0.1}
     blocks: dict = field(default_factory=dict)   # per-block settings, {name: {algo, sigma, lr, options}}
@@ -57,7 +61,7 @@ class TrainConfig:
     # Keys that may differ between a run and its resumption without making it a different run: the test
     # cadence changes which means are tested (and so best.npz), never the optimizer's path. The mission's
     # path may change (a run folder moved or cloned elsewhere); its content may not, which resuming checks
-    # against the run folder's mission.yaml (train/loop.py, prepare_folder).
+    # against the run folder's mission.yaml (train/folder_check.py).
     RESUMABLE = ("iterations", "workers", "out", "mission", "test_every", "backend", "address", "deadline")
 
     def identity(self) -> dict:
@@ -107,6 +111,10 @@ def check(config: TrainConfig) -> TrainConfig:
     for key in ("address", "deadline"):
         if getattr(config, key) and config.backend != "ray":
             raise ConfigError(f"{key}: only the ray backend takes it; add --backend ray")
+    if not isinstance(config.init, str) and not (isinstance(config.init, dict) and all(
+            isinstance(k, str) and isinstance(v, str) and k and v for k, v in config.init.items())):
+        raise ConfigError(f"init: expected a policy or member file, or for co-evolution a mapping of teams to "
+                          f"files, got {config.init!r}")
     if not isinstance(config.options, dict):
         raise ConfigError(f"options: expected a mapping of algorithm options, got {config.options!r}")
     check_block_settings(config.blocks)

@@ -1,0 +1,75 @@
+"""A side of a training run: one team's member layout, its (blockwise) optimizer, its metrics and its
+policy files. A solo run has one side, scored against the mission's own opponents; a co-evolution run has
+one per team, paired by train/coevolve.py. The loop (train/loop.py) drives any number of them the same way.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from swarm_evolve.layout import Layout
+from swarm_evolve.layout.files import load_member, save_member
+from swarm_evolve import policy as policy_files
+from swarm_evolve.optim import Optimizer
+from swarm_evolve.sim import PolicyInfo, Simulator
+from swarm_evolve.train import run_folder as rf
+
+# Per block, for layouts of several blocks (blockwise or not): the centre's norm and step, the sampling σ.
+BLOCK_STATS = ("param_norm", "update_norm", "sigma_mean", "sigma_min", "sigma_max")
+
+
+@dataclass
+class Side:
+    team: str                     # the evaluator's side, and the team whose score is its fitness
+    layout: Layout
+    network: PolicyInfo | None    # the policy network when the layout is that network alone: its files are policy files
+    folder: Path                  # its metrics and policy files
+    prefix: str                   # its checkpoint keys' prefix: "" alone, "TEAM/" beside other sides
+    noise: Callable[[int], np.random.SeedSequence]  # iteration -> the seeds of its population's noise
+    optimizer: Optimizer
+    metrics: rf.MetricsLog
+    best_score: float = -np.inf
+    block_slices: dict = field(default_factory=dict)
+
+    def block_metrics(self, before: np.ndarray, sigma: np.ndarray) -> dict:
+        """Each block's norms and the σ it sampled with this iteration (layouts of several blocks only)."""
+        mean, sigma = self.optimizer.mean, np.broadcast_to(sigma, before.shape)
+        row = {}
+        for name, where in self.block_slices.items():
+            row.update({f"{name}/param_norm": float(np.linalg.norm(mean[where])),
+                        f"{name}/update_norm": float(np.linalg.norm(mean[where] - before[where])),
+                        f"{name}/sigma_mean": float(np.mean(sigma[where])),
+                        f"{name}/sigma_min": float(np.min(sigma[where])),
+                        f"{name}/sigma_max": float(np.max(sigma[where]))})
+        return row
+
+    def save(self, name: str, metadata: dict) -> None:
+        """Its mean as `name` (best.npz, latest.npz) in its folder: a policy file when it is one network,
+        else a member file. Written to a temporary file and renamed, so a kill leaves the old file whole."""
+        path = self.folder / name
+        tmp = rf.temp_name(path)
+        mean = self.optimizer.mean
+        if self.network is not None:
+            policy_files.save(tmp, mean.astype(np.float32), self.network.layers, self.network.activation,
+                              metadata=metadata)
+        else:
+            save_member(tmp, self.layout, mean)
+        tmp.replace(path)
+
+
+def block_columns(layout: Layout) -> list[str]:
+    return [f"{name}/{stat}" for name, _ in layout.slices() for stat in BLOCK_STATS] if len(layout.blocks) > 1 else []
+
+
+def initial_vector(sim: Simulator, layout: Layout, network: PolicyInfo | None, init: str) -> np.ndarray:
+    """Where a side starts: the file `init` (a member file, or a policy file of its network; PolicyError
+    naming both layouts or shapes when it does not fit), else the layout's seeded initialisation."""
+    if not init:
+        return layout.initial()
+    if network is None:
+        return load_member(init, layout)
+    return np.asarray(sim.resolve_policies({network.name: init})[network.name], dtype=np.float64)
