@@ -153,7 +153,9 @@ class Training:
         self.wall_time = float(state["wall_time"])
         self.pairing.load(state, self.iteration)
         for side in self.sides:
-            side.metrics.truncate_after(self.iteration)
+            kept = side.metrics.truncate_after(self.iteration)
+            # Which rule chose best.npz follows from the rows: the test median once any was logged.
+            side.best_rule = "test_median" if any(r.get("test_median") is not None for r in kept) else "train_median"
 
     def _metadata(self, side: Side, iteration: int) -> dict:
         """How the policy was trained: what swarm_evolve.sim checks (the mission hash) and what a reader needs."""
@@ -166,8 +168,8 @@ class Training:
                 "team": side.team, "settings": settings, "iterations": iteration, "episodes": self.episodes,
                 "commit": self.commit, **self.pairing.metadata(side.team)}
 
-    def _save_policy(self, side: Side, name: str) -> None:
-        side.save(name, self._metadata(side, self.iteration))
+    def _save_policy(self, side: Side, name: str, extra: dict | None = None) -> None:
+        side.save(name, {**self._metadata(side, self.iteration), **(extra or {})})
 
     # -- the loop -------------------------------------------------------------------------------------
     def run_sides(self) -> dict[str, list[dict]]:
@@ -248,12 +250,8 @@ class Training:
         for side in self.sides:
             t = side.team
             test_scores = None if tests is None else tests.scores[t]
-            # best.npz is the mean with the best test median; without test evaluations, the mean after the
-            # iteration with the best training median.
-            ranking = test_scores if train.test_every else fitness[t]
-            if ranking is not None and np.median(ranking) > side.best_score:
-                side.best_score = float(np.median(ranking))
-                self._save_policy(side, rf.BEST)
+            if side.ranks(fitness[t], test_scores):
+                self._save_policy(side, rf.BEST, {"best": side.best_record(self.iteration)})
             mean, update = side.optimizer.mean, updates[t]
             rows[t] = {"iteration": self.iteration, "episodes": self.episodes, "wall_time": self.wall_time,
                        **score_stats("train", fitness[t]), **score_stats("test", test_scores),
@@ -267,8 +265,6 @@ class Training:
                        **side.block_metrics(before[t], populations[t].sigma)}
             side.metrics.append(rows[t])
             self._save_policy(side, rf.LATEST)
-            if not (side.folder / rf.BEST).exists():  # before the first test, so the file is always there
-                self._save_policy(side, rf.BEST)
         self._save_state()
         return rows
 

@@ -82,13 +82,14 @@ class MetricsLog:
         self.csv = folder / METRICS_CSV
         self.columns = columns
 
-    def truncate_after(self, iteration: int) -> None:
+    def truncate_after(self, iteration: int) -> list[dict]:
         """Keeps the rows up to `iteration` (the last checkpoint's; 0 for a fresh start) and rewrites both
         logs from them: rows a kill left past the checkpoint would be written again, and a torn last line
-        would have the next row appended to it."""
+        would have the next row appended to it. Returns the rows kept."""
         rows = [r for r in self.read() if r["iteration"] <= iteration]
         atomic_text(self.jsonl, "".join(json.dumps(r) + "\n" for r in rows))
         self._rewrite_csv(rows)
+        return rows
 
     def append(self, row: dict) -> None:
         with open(self.jsonl, "a") as f:

@@ -32,8 +32,28 @@ class Side:
     noise: Callable[[int], np.random.SeedSequence]  # iteration -> the seeds of its population's noise
     optimizer: Optimizer
     metrics: rf.MetricsLog
-    best_score: float = -np.inf
+    best_score: float = -np.inf   # the median that ranked best.npz, by best_rule
+    best_rule: str = "train_median"
     block_slices: dict = field(default_factory=dict)
+
+    def ranks(self, fitness: np.ndarray, test_scores) -> bool:
+        """Whether this iteration's mean becomes best.npz, by the rule: the best test median; until a test
+        has ranked anything, the best training median. So the first test's mean replaces a training-ranked
+        best whatever its median, and a run shorter than --test-every still keeps its best mean."""
+        if test_scores is not None:
+            median = float(np.median(test_scores))
+            if self.best_rule != "test_median" or median > self.best_score:
+                self.best_score, self.best_rule = median, "test_median"
+                return True
+        elif self.best_rule == "train_median" and fitness.size and np.median(fitness) > self.best_score:
+            self.best_score = float(np.median(fitness))
+            return True
+        return False
+
+    def best_record(self, iteration: int) -> dict:
+        """What best.npz's metadata says of how it was chosen."""
+        rule = {"test_median": "best test median", "train_median": "best training median, no test yet"}
+        return {"rule": rule[self.best_rule], "median": self.best_score, "iteration": iteration}
 
     def block_metrics(self, before: np.ndarray, sigma: np.ndarray) -> dict:
         """Each block's norms and the σ it sampled with this iteration (layouts of several blocks only)."""
