@@ -342,3 +342,21 @@ def test_cli_coevolve_starts_a_team_from_a_file(pool_run, tmp_path):
                "--sigma", "0.1", "--test-every", "0", "--init", f"red={reference / 'red' / 'best.npz'}", "--quiet")
     assert done.returncode == 0, done.stderr
     assert json.loads((out / "config.json").read_text())["init"] == {"red": str(reference / "red" / "best.npz")}
+
+
+def test_cli_coevolve_shows_both_teams_and_ends_with_their_files(tmp_path):
+    out = tmp_path / "run"
+    done = cli("swarm-evolve", MISSION, "--coevolve", "--out", str(out), "--iterations", "2", "--population", "4",
+               "--sigma", "0.1", "--test-every", "2", "--test-episodes", "2", "--workers", "1")
+    assert done.returncode == 0, done.stderr
+    progress = done.stderr.strip().splitlines()
+    assert len(progress) == 2 and all("blue: best" in line and " | red: best" in line for line in progress)
+    assert all(line.count("  win ") == 2 for line in progress), progress
+    rows = {t: [json.loads(line) for line in (out / t / "metrics.jsonl").read_text().splitlines()] for t in TEAMS}
+    blue, red = done.stdout.strip().splitlines()
+    for team, line in (("blue", blue), ("red", red)):
+        last = rows[team][-1]
+        assert line.startswith(f"{team}: iteration 2, train median {last['train_median']:.4g}, win rate "
+                               f"{last['win_rate']:.0%}; last test median {last['test_median']:.4g} at "
+                               f"iteration 2; {out / team / 'best.npz'} from iteration 2"), line
+        assert line.endswith(f"{out / team / 'latest.npz'} from iteration 2"), line

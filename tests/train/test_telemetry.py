@@ -20,7 +20,7 @@ SETTINGS = dict(mission=MISSION, algo="es", population=6, sigma=0.1, lr=0.05, wo
 
 
 def row(median, best, mean, test=None):
-    return {"train_median": median, "train_max": best, "train_mean": mean, "test_median": test}
+    return {"blue": {"train_median": median, "train_max": best, "train_mean": mean, "test_median": test}}
 
 
 class Terminal(io.StringIO):
@@ -51,6 +51,17 @@ def test_progress_redraws_in_place_on_a_terminal_and_says_nothing_when_disabled(
     quiet = io.StringIO()
     Progress(total_episodes=40, stream=quiet, enabled=False).update(1, 2, 20, row(1.0, 2.0, 1.5))
     assert quiet.getvalue() == ""
+
+
+def test_coevolution_progress_shows_both_teams_and_their_win_rates():
+    stream = io.StringIO()
+    progress = Progress(total_episodes=40, stream=stream)
+    blue = {"train_median": 1.0, "train_max": 2.0, "train_mean": 1.5, "test_median": None, "win_rate": 0.75}
+    red = {"train_median": -1.0, "train_max": 0.5, "train_mean": -0.5, "test_median": 3.0, "win_rate": None}
+    progress.update(1, 2, 20, {"blue": blue, "red": red})
+    line, = stream.getvalue().splitlines()
+    assert "iter 1/2  blue: best 2  mean 1.5  median 1  test -  win 75% | red: best 0.5  mean -0.5  median -1  " \
+           "test 3  win -" in line, line
 
 
 def read_scalars(folder: Path) -> dict:
@@ -99,7 +110,17 @@ def test_resume_as_the_readme_writes_it(tmp_path):
     assert more.returncode == 0, more.stderr
     rows = [json.loads(line) for line in (tmp_path / "run" / "metrics.jsonl").read_text().splitlines()]
     assert [r["iteration"] for r in rows] == [1, 2, 3] and rows[-1]["episodes"] == 18
-    assert json.loads((tmp_path / "run" / "config.json").read_text())["population"] == 6
+    recorded = json.loads((tmp_path / "run" / "config.json").read_text())
+    assert recorded["population"] == 6 and recorded["iterations"] == 3  # the count it was resumed to
+    # The last line: the scores, the last test (at iteration 2, before this call) and both policy files.
+    last = more.stdout.strip().splitlines()[-1]
+    assert last.startswith(f"iteration 3, train median {rows[-1]['train_median']:.4g}; last test median "
+                           f"{rows[1]['test_median']:.4g} at iteration 2; {out}/best.npz from iteration 2 "
+                           f"(best test median {rows[1]['test_median']:.4g}), {out}/latest.npz from iteration 3"), last
+    fewer = evolve(MISSION, "--out", out, "--iterations", "2", "--resume", "--quiet")
+    assert fewer.returncode == 0 and fewer.stdout.strip() == \
+        f"{out} already has 3 iterations (--iterations 2); nothing to do", fewer.stdout
+    assert json.loads((tmp_path / "run" / "config.json").read_text())["iterations"] == 3
     changed = evolve(MISSION, "--out", out, "--iterations", "4", "--population", "8", "--resume", "--quiet")
     assert changed.returncode == 2 and "population: 6 there, 8 now" in changed.stderr
     assert len(changed.stderr.strip().splitlines()) == 1

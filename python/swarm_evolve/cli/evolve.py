@@ -134,14 +134,18 @@ def _coevolve(config, pool_values: dict, args) -> int:
     from swarm_evolve.train.opponent_pool import PoolConfig
 
     pool = PoolConfig(**{key[len("pool_"):]: value for key, value in pool_values.items()})
-    rows = Coevolver(CoevolveConfig(config, pool), resume=args.resume, progress=not args.quiet,
-                     tensorboard=args.tensorboard).run()
-    if not any(rows.values()):
-        print(f"{config.out} already has {config.iterations} iterations; nothing to do")
-        return 0
-    medians = ", ".join(f"{team} {team_rows[-1]['train_median']:.4g}" for team, team_rows in rows.items())
-    last = next(iter(rows.values()))[-1]["iteration"]
-    print(f"iteration {last}: train medians {medians}; run folder {config.out}")
+    coevolver = Coevolver(CoevolveConfig(config, pool), resume=args.resume, progress=not args.quiet,
+                          tensorboard=args.tensorboard)
+    return _report(coevolver, any(coevolver.run().values()), config)
+
+
+def _report(training, trained: bool, config) -> int:
+    """The last lines: each side's scores, last test and policy files, or why nothing was trained."""
+    if trained:
+        print("\n".join(training.summary()))
+    else:
+        asked = "" if training.iteration == config.iterations else f" (--iterations {config.iterations})"
+        print(f"{config.out} already has {training.iteration} iterations{asked}; nothing to do")
     return 0
 
 
@@ -188,15 +192,9 @@ def train_main(argv: list[str]) -> int:
             if coevolve:
                 raise UserError(f"{', '.join(sorted(coevolve))}: the opponent pool is part of --coevolve")
             trainer = Trainer(config, resume=args.resume, progress=not args.quiet, tensorboard=args.tensorboard)
-            rows = trainer.run()
+            return _report(trainer, bool(trainer.run()), config)
         except (ConfigError, TrainError, PolicyError, RunFolderError, EvaluatorError) as error:
             raise UserError(str(error)) from None
-        last = rows[-1] if rows else None
-        if last:
-            print(f"iteration {last['iteration']}: train median {last['train_median']:.4g}; run folder {config.out}")
-        else:
-            print(f"{config.out} already has {config.iterations} iterations; nothing to do")
-        return 0
 
     return guarded(body)
 

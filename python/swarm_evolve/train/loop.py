@@ -25,7 +25,7 @@ from swarm_evolve.train.blocks import make_run_optimizer
 from swarm_evolve.train.config import TrainConfig, TrainError, check
 from swarm_evolve.train.folder_check import prepare_folder
 from swarm_evolve.train.progress import Progress
-from swarm_evolve.train.sides import Side, block_columns, initial_vector
+from swarm_evolve.train.sides import RULES, Side, block_columns, initial_vector
 from swarm_evolve.train.skipped import told_fitness
 from swarm_evolve.train.target import choose_target
 
@@ -153,9 +153,7 @@ class Training:
         self.wall_time = float(state["wall_time"])
         self.pairing.load(state, self.iteration)
         for side in self.sides:
-            kept = side.metrics.truncate_after(self.iteration)
-            # Which rule chose best.npz follows from the rows: the test median once any was logged.
-            side.best_rule = "test_median" if any(r.get("test_median") is not None for r in kept) else "train_median"
+            side.restore(side.metrics.truncate_after(self.iteration))
 
     def _metadata(self, side: Side, iteration: int) -> dict:
         """How the policy was trained: what swarm_evolve.sim checks (the mission hash) and what a reader needs."""
@@ -189,6 +187,8 @@ class Training:
                 rf.remove_temp_files(side.folder)
         if resuming:
             self._load_state()
+            if self.iteration < train.iterations:  # config.json records the count it now trains to
+                rf.atomic_text(self.folder / rf.CONFIG, json.dumps(self.config.to_dict(), indent=2) + "\n")
         else:
             for side in self.sides:
                 side.metrics.truncate_after(0)
@@ -207,12 +207,34 @@ class Training:
                     # The total is re-estimated from the rate so far: pool games add episodes, GASS's N_k grows.
                     per_iteration = self.episodes / max(self.iteration, 1)
                     progress.total = max(self.episodes, round(per_iteration * train.iterations))
-                    progress.update(self.iteration, train.iterations, self.episodes, rows[self.sides[0].team][-1])
+                    progress.update(self.iteration, train.iterations, self.episodes,
+                                    {team: team_rows[-1] for team, team_rows in rows.items()})
         finally:
             progress.close()
             for board in boards.values():
                 board.close()
         return rows
+
+    def summary(self) -> list[str]:
+        """What the run ends with, a line per side: its last scores, last test, and policy files."""
+        lines = []
+        for side in self.sides:
+            name = f"{side.team}: " if len(self.sides) > 1 else ""
+            row = side.last_row or {}
+            scores = "" if row.get("train_median") is None else f", train median {row['train_median']:.4g}"
+            if row.get("win_rate") is not None:
+                scores += f", win rate {row['win_rate']:.0%}"
+            if side.last_test is not None:
+                test = f"last test median {side.last_test[1]:.4g} at iteration {side.last_test[0]}"
+            elif self.train.test_every:
+                test = f"no test yet (every {self.train.test_every} iterations)"
+            else:
+                test = "no tests (--test-every 0)"
+            chosen = "" if side.best_iteration is None else f" from iteration {side.best_iteration}"
+            lines.append(f"{name}iteration {self.iteration}{scores}; {test}; {side.folder / rf.BEST}{chosen} "
+                         f"({RULES[side.best_rule]} {side.best_score:.4g}), {side.folder / rf.LATEST} from "
+                         f"iteration {self.iteration}")
+        return lines
 
     def _open_boards(self) -> dict:
         """A TensorBoard log per side, in its folder (RUN/tensorboard alone, RUN/TEAM/tensorboard beside others)."""
@@ -250,8 +272,8 @@ class Training:
         for side in self.sides:
             t = side.team
             test_scores = None if tests is None else tests.scores[t]
-            if side.ranks(fitness[t], test_scores):
-                self._save_policy(side, rf.BEST, {"best": side.best_record(self.iteration)})
+            if side.ranks(self.iteration, fitness[t], test_scores):
+                self._save_policy(side, rf.BEST, {"best": side.best_record()})
             mean, update = side.optimizer.mean, updates[t]
             rows[t] = {"iteration": self.iteration, "episodes": self.episodes, "wall_time": self.wall_time,
                        **score_stats("train", fitness[t]), **score_stats("test", test_scores),
@@ -264,6 +286,7 @@ class Training:
                        **self.pairing.row(t, games, results, tests),
                        **side.block_metrics(before[t], populations[t].sigma)}
             side.metrics.append(rows[t])
+            side.logged(rows[t])
             self._save_policy(side, rf.LATEST)
         self._save_state()
         return rows

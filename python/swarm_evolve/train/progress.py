@@ -1,9 +1,10 @@
 """Training progress on stderr: a tqdm bar over the episodes (rate and ETA) with the iteration's scores.
 
 The scores shown are those that tell how training goes when most fitness values are 0 or a few levels:
-the best member, the population's mean and median, and the last test median of the mean policy. On a
-terminal the bar redraws in place; elsewhere (CI logs, files) one line per iteration is printed, in the
-same format, so a log reads as a history.
+the best member, the population's mean and median, and the last test median of the mean policy; for
+co-evolution, each team's, with its samples' win rate against the other team's. On a terminal the bar
+redraws in place; elsewhere (CI logs, files) one line per iteration is printed, in the same format, so a
+log reads as a history.
 """
 
 from __future__ import annotations
@@ -16,8 +17,11 @@ from tqdm import tqdm
 
 def scores_text(row: dict, last_test: float | None) -> str:
     test = "-" if last_test is None else f"{last_test:.4g}"
-    return (f"best {row['train_max']:.4g}  mean {row['train_mean']:.4g}  median {row['train_median']:.4g}  "
+    text = (f"best {row['train_max']:.4g}  mean {row['train_mean']:.4g}  median {row['train_median']:.4g}  "
             f"test {test}")
+    if "win_rate" in row:  # co-evolution: the samples' games against the other team's current samples
+        text += "  win -" if row["win_rate"] is None else f"  win {row['win_rate']:.0%}"
+    return text
 
 
 class Progress:
@@ -27,18 +31,25 @@ class Progress:
         self.stream = stream or sys.stderr
         self.enabled = enabled
         self.start = time.perf_counter()
-        self.last_test: float | None = None
+        self.last_test: dict[str, float] = {}  # per side
         self.tty = enabled and hasattr(self.stream, "isatty") and self.stream.isatty()
         self.bar = tqdm(total=total_episodes, initial=done, unit="ep", file=self.stream, dynamic_ncols=True,
                         disable=not self.tty)
 
-    def update(self, iteration: int, iterations: int, done: int, row: dict) -> None:
-        """After an iteration: `done` episodes so far, `row` the iteration's metrics row."""
+    def update(self, iteration: int, iterations: int, done: int, rows: dict[str, dict]) -> None:
+        """After an iteration: `done` episodes so far, `rows` each side's metrics row of the iteration
+        (one side's scores are shown without its name)."""
         if not self.enabled:
             return
-        if row.get("test_median") is not None:
-            self.last_test = row["test_median"]
-        postfix = f"iter {iteration}/{iterations}  {scores_text(row, self.last_test)}"
+        for side, row in rows.items():
+            if row.get("test_median") is not None:
+                self.last_test[side] = row["test_median"]
+        if len(rows) == 1:
+            (side, row), = rows.items()
+            scores = scores_text(row, self.last_test.get(side))
+        else:
+            scores = " | ".join(f"{side}: {scores_text(row, self.last_test.get(side))}" for side, row in rows.items())
+        postfix = f"iter {iteration}/{iterations}  {scores}"
         if self.tty:
             self.bar.total = self.total
             self.bar.set_postfix_str(postfix, refresh=False)

@@ -20,6 +20,8 @@ from swarm_evolve.train import run_folder as rf
 
 # Per block, for layouts of several blocks (blockwise or not): the centre's norm and step, the sampling σ.
 BLOCK_STATS = ("param_norm", "update_norm", "sigma_mean", "sigma_min", "sigma_max")
+# What ranks best.npz (its metrics column), and how its metadata and the last line name it.
+RULES = {"test_median": "best test median", "train_median": "best training median, no test yet"}
 
 
 @dataclass
@@ -32,28 +34,44 @@ class Side:
     noise: Callable[[int], np.random.SeedSequence]  # iteration -> the seeds of its population's noise
     optimizer: Optimizer
     metrics: rf.MetricsLog
-    best_score: float = -np.inf   # the median that ranked best.npz, by best_rule
+    best_score: float = -np.inf       # the median that ranked best.npz, by best_rule
     best_rule: str = "train_median"
+    best_iteration: int | None = None  # None: not known (a run folder of an earlier version)
+    last_row: dict | None = None
+    last_test: tuple[int, float] | None = None  # (iteration, test median)
     block_slices: dict = field(default_factory=dict)
 
-    def ranks(self, fitness: np.ndarray, test_scores) -> bool:
+    def ranks(self, iteration: int, fitness: np.ndarray, test_scores) -> bool:
         """Whether this iteration's mean becomes best.npz, by the rule: the best test median; until a test
         has ranked anything, the best training median. So the first test's mean replaces a training-ranked
         best whatever its median, and a run shorter than --test-every still keeps its best mean."""
         if test_scores is not None:
             median = float(np.median(test_scores))
             if self.best_rule != "test_median" or median > self.best_score:
-                self.best_score, self.best_rule = median, "test_median"
+                self.best_score, self.best_rule, self.best_iteration = median, "test_median", iteration
                 return True
         elif self.best_rule == "train_median" and fitness.size and np.median(fitness) > self.best_score:
-            self.best_score = float(np.median(fitness))
+            self.best_score, self.best_iteration = float(np.median(fitness)), iteration
             return True
         return False
 
-    def best_record(self, iteration: int) -> dict:
+    def logged(self, row: dict) -> None:
+        self.last_row = row
+        if row.get("test_median") is not None:
+            self.last_test = (row["iteration"], row["test_median"])
+
+    def restore(self, rows: list[dict]) -> None:
+        """After its checkpoint's best score is loaded: what follows from the metrics rows kept. The rule is
+        the test median once any row has one; the best mean is the first whose median by the rule is the
+        best score (the rule keeps the first of equal medians)."""
+        for row in rows:
+            self.logged(row)
+        self.best_rule = "test_median" if self.last_test is not None else "train_median"
+        self.best_iteration = next((r["iteration"] for r in rows if r.get(self.best_rule) == self.best_score), None)
+
+    def best_record(self) -> dict:
         """What best.npz's metadata says of how it was chosen."""
-        rule = {"test_median": "best test median", "train_median": "best training median, no test yet"}
-        return {"rule": rule[self.best_rule], "median": self.best_score, "iteration": iteration}
+        return {"rule": RULES[self.best_rule], "median": self.best_score, "iteration": self.best_iteration}
 
     def block_metrics(self, before: np.ndarray, sigma: np.ndarray) -> dict:
         """Each block's norms and the σ it sampled with this iteration (layouts of several blocks only)."""
