@@ -239,11 +239,12 @@ class Coevolver(Training):
         inits = team_inits(train.init, list(teams))
         policies = [info.name for _, info in pairs]
         settings = {t: team_settings(train, info.name, policies) for t, info in pairs}
+        folders = {t: rf.side_folder(self.folder, t) for t in teams}
         self._check_folder()
         # The noise key of a team is its index in the mission, so it does not depend on the policies' order.
         index = {t: [s.name for s in self.mission.teams].index(t) for t in teams}
         for t, info in pairs:
-            self.sides.append(self._side(t, policy_layout(self.sim, info.name), info, self.folder / t, f"{t}/",
+            self.sides.append(self._side(t, policy_layout(self.sim, info.name), info, folders[t], f"{t}/",
                                          lambda k, i=index[t]: team_noise_seed_sequence(train.seed, k, i),
                                          inits.get(t, ""), (), settings[t], PAIRED_COLUMNS))
         self.pairing = Paired(teams, {s.team: s.layout.size for s in self.sides}, train.seed,

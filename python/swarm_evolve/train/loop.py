@@ -117,6 +117,8 @@ class Training:
         x0 = initial_vector(self.sim, layout, network, init)
         optimizer = make_run_optimizer(layout, x0, mission_blocks, settings)
         blocks = block_columns(layout)
+        if folder != self.folder:
+            rf.inside(self.folder, folder / rf.METRICS_JSONL)
         metrics = rf.MetricsLog(folder, COLUMNS + extra_columns + blocks)
         slices = dict(layout.slices()) if blocks else {}
         return Side(team, layout, network, folder, prefix, noise, optimizer, metrics, block_slices=slices)
@@ -167,6 +169,7 @@ class Training:
                 "commit": self.commit, **self.pairing.metadata(side.team)}
 
     def _save_policy(self, side: Side, name: str, extra: dict | None = None) -> None:
+        rf.inside(self.folder, side.folder / name)
         side.save(name, {**self._metadata(side, self.iteration), **(extra or {})})
 
     # -- the loop -------------------------------------------------------------------------------------
@@ -183,7 +186,7 @@ class Training:
         # but temporary files, or --resume could not tell it from someone else's folder.
         for side in self.sides:
             if side.folder != self.folder:
-                side.folder.mkdir(exist_ok=True)
+                rf.inside(self.folder, side.folder).mkdir(exist_ok=True)
                 rf.remove_temp_files(side.folder)
         if resuming:
             self._load_state()
@@ -238,8 +241,10 @@ class Training:
 
     def _open_boards(self) -> dict:
         """A TensorBoard log per side, in its folder (RUN/tensorboard alone, RUN/TEAM/tensorboard beside others)."""
-        from swarm_evolve.train.tensorboard import TensorBoardLog
+        from swarm_evolve.train.tensorboard import FOLDER, TensorBoardLog
 
+        for side in self.sides:
+            rf.inside(self.folder, side.folder / FOLDER)
         try:
             return {side.team: TensorBoardLog(side.folder) for side in self.sides}
         except ImportError as error:

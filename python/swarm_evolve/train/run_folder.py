@@ -28,7 +28,30 @@ LATEST = "latest.npz"
 
 
 class RunFolderError(ValueError):
-    """A run folder's file is damaged in a way no kill of this program leaves; the message says what to do."""
+    """A run folder's file is damaged in a way no kill of this program leaves, or a path the run would write
+    lies outside its folder; the message says what to do."""
+
+
+def side_folder(run: Path, name: str) -> Path:
+    """The subfolder of the run folder `run` that side `name` (a team's name) writes: `run/name`, where
+    `name` must be one plain folder name, so '../x', '/abs', 'blue/' or '.' never point elsewhere (or at
+    another side's folder), whatever the mission reader let through."""
+    bad = [c for c in ("/", "\\", "\0") if c in name]
+    if not name or name in (".", "..") or bad:
+        why = f"it holds {bad[0]!r}" if bad else "it is no folder name of its own"
+        raise RunFolderError(f"team '{name}' cannot name its folder inside the run folder {run} ({why}); "
+                             f"rename the team in the mission (letters, digits, '_', '-', '.')")
+    return inside(run, run / name)
+
+
+def inside(run: Path, path: Path) -> Path:
+    """`path`, checked to lie inside the run folder `run` once links are followed; every side's folder and
+    file is checked so (the run's own files have fixed names in `run` itself)."""
+    root, where = Path(run).resolve(), Path(path).resolve()
+    if root not in where.parents:
+        raise RunFolderError(f"{path} lies outside the run folder {run} (it resolves to {where}); nothing is "
+                             f"written there; remove the link or choose another --out")
+    return Path(path)
 
 
 def temp_name(path: Path) -> Path:
