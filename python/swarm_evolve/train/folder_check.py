@@ -16,8 +16,8 @@ from swarm_evolve.train.config import TrainConfig, TrainError
 def prepare_folder(folder: Path, config: TrainConfig, resume: bool, mission: MissionSpec) -> None:
     """Checks that `folder` holds this run (to resume) or nothing yet: the same settings but the resumable
     ones, and the same mission content (wherever its file is now). Temporary files of a write a kill
-    interrupted do not count: a folder holding only those (or nothing) is a run killed before it wrote its
-    config, so `--resume` starts it."""
+    interrupted and the lock file do not count: a folder holding only those (or nothing) is a run killed
+    before it wrote its config, so `--resume` starts it."""
     config_path = folder / rf.CONFIG
     if config_path.exists():
         try:
@@ -41,7 +41,7 @@ def prepare_folder(folder: Path, config: TrainConfig, resume: bool, mission: Mis
             raise TrainError(f"{folder} does not exist, so there is no run to resume; start it without --resume")
     elif not folder.is_dir():
         raise TrainError(f"{folder} is a file, not a run folder; choose another --out")
-    elif any(not rf.is_temp(p) for p in folder.iterdir()):
+    elif any(not rf.is_bookkeeping(p) for p in folder.iterdir()):
         what = "holds no run to resume (no config.json)" if resume else "is not empty and holds no run"
         raise TrainError(f"{folder} {what}; choose another --out")
 

@@ -174,9 +174,16 @@ class Training:
 
     # -- the loop -------------------------------------------------------------------------------------
     def run_sides(self) -> dict[str, list[dict]]:
-        """Trains up to the config's iterations in total; returns each side's metrics rows from this call."""
-        train = self.train
+        """Trains up to the config's iterations in total; returns each side's metrics rows from this call.
+        The run holds its folder's lock throughout: a second run on the folder is refused, naming this one."""
         self.folder.mkdir(parents=True, exist_ok=True)
+        with rf.FolderLock(self.folder):
+            # Checked again under the lock: another run may have started or ended here since the first check.
+            self._check_folder()
+            return self._run_locked()
+
+    def _run_locked(self) -> dict[str, list[dict]]:
+        train = self.train
         rf.remove_temp_files(self.folder)
         resuming = self.resume and (self.folder / rf.CHECKPOINT).exists()
         if not resuming:  # a fresh start, or a resumed run killed before its first checkpoint: iteration 0

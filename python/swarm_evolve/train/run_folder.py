@@ -4,11 +4,15 @@ Everything that must survive a crash is written to a temporary file in the same 
 the old one (os.replace is atomic on POSIX), so a reader sees the old file or the new, never half. The
 metrics logs are appended to instead; a kill can tear their last line or leave rows past the last
 checkpoint, so every start rewrites them from the rows it keeps (`MetricsLog.truncate_after`).
+
+One run writes a folder at a time: it holds an advisory lock on the folder's LOCK file while it runs
+(`FolderLock`), which the kernel releases however the process ends, so a kill -9 leaves nothing stale.
 """
 
 from __future__ import annotations
 
 import csv
+import fcntl
 import io
 import json
 import os
@@ -25,6 +29,7 @@ METRICS_JSONL = "metrics.jsonl"
 METRICS_CSV = "metrics.csv"
 BEST = "best.npz"
 LATEST = "latest.npz"
+LOCK = ".swarm-evolve.lock"
 
 
 class RunFolderError(ValueError):
@@ -60,6 +65,37 @@ def temp_name(path: Path) -> Path:
 
 def is_temp(path: Path) -> bool:
     return path.name.startswith(".") and path.name.endswith(".tmp")
+
+
+def is_bookkeeping(path: Path) -> bool:
+    """A file that is no part of a run: a temporary file a kill left, or the lock file."""
+    return is_temp(path) or path.name == LOCK
+
+
+class FolderLock:
+    """The one-writer lock of a run folder: flock on its LOCK file, which names the holder's pid."""
+
+    def __init__(self, folder: Path):
+        self.path = Path(folder) / LOCK
+        self.fd: int | None = None
+
+    def __enter__(self) -> "FolderLock":
+        fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)  # not inherited by the workers (PEP 446)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "unknown"
+            os.close(fd)
+            raise RunFolderError(f"{self.path.parent} is being written by another run (pid {holder}); wait for it "
+                                 f"to end, or choose another --out") from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+        self.fd = fd
+        return self
+
+    def __exit__(self, *exc) -> None:
+        os.close(self.fd)  # releases the lock; the file stays, naming the last holder
+        self.fd = None
 
 
 def remove_temp_files(folder: Path) -> None:
@@ -110,6 +146,16 @@ class MetricsLog:
         logs from them: rows a kill left past the checkpoint would be written again, and a torn last line
         would have the next row appended to it. Returns the rows kept."""
         rows = [r for r in self.read() if r["iteration"] <= iteration]
+        # A checkpoint at iteration k follows rows 1..k, one each, in order; anything else is no kill's
+        # doing (two runs writing one folder, before runs took its lock), and no row says which is right.
+        for expected, row in enumerate(rows, start=1):
+            if row["iteration"] != expected:
+                raise RunFolderError(f"{self.jsonl}: iteration {row['iteration']} where {expected} belongs (two "
+                                     f"runs wrote this folder?); keep the rows of one run, or start again in "
+                                     f"another --out")
+        if len(rows) != iteration:
+            raise RunFolderError(f"{self.jsonl} holds {len(rows)} rows up to the checkpoint's iteration "
+                                 f"{iteration}; restore the file, or start again in another --out")
         atomic_text(self.jsonl, "".join(json.dumps(r) + "\n" for r in rows))
         self._rewrite_csv(rows)
         return rows
