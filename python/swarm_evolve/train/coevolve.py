@@ -144,16 +144,14 @@ def _rates(values: list[np.ndarray]) -> tuple:
     return float(np.mean(m > 0)), float(np.mean(m == 0)), float(np.mean(m))
 
 
+@dataclass
 class PairedGames(Games):
-    def __init__(self, jobs, scored_by, pool_opponents: dict, pool_sizes: dict):
-        super().__init__(jobs, scored_by)
-        self.pool_opponents, self.pool_sizes = pool_opponents, pool_sizes
+    pool_opponents: dict  # per team, per sample: the pool member it plays (an Opponent), else None
+    pool_sizes: dict      # per team: the size of the pool its samples drew from
 
 
 class Paired:
     """The pairing of two sides: sample i of one plays sample i of the other, or a member of its pool."""
-
-    columns = PAIRED_COLUMNS
 
     def __init__(self, teams: tuple[str, str], sizes: dict[str, int], seed: int, episodes_per_sample: int,
                  pool: PoolConfig):

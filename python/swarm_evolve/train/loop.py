@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import json
 import time
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Protocol
 
 import numpy as np
 
@@ -29,8 +31,8 @@ from swarm_evolve.train.sides import RULES, Side, block_columns, initial_vector
 from swarm_evolve.train.skipped import told_fitness
 from swarm_evolve.train.target import choose_target
 
-__all__ = ["COLUMNS", "TIMING_COLUMNS", "Games", "Solo", "TrainError", "Trainer", "Training", "choose_target",
-           "score_stats"]
+__all__ = ["COLUMNS", "TIMING_COLUMNS", "Games", "Pairing", "Solo", "TrainError", "Trainer", "Training",
+           "choose_target", "score_stats"]
 
 SCORE_STATS = ("median", "mean", "q25", "q75", "min", "max")
 COLUMNS = (["iteration", "episodes", "wall_time"] + [f"train_{s}" for s in SCORE_STATS]
@@ -50,18 +52,42 @@ def score_stats(prefix: str, scores) -> dict:
             f"{prefix}_min": float(scores.min()), f"{prefix}_max": float(scores.max())}
 
 
+@dataclass
 class Games:
     """An iteration's episode jobs, and per side the job that scores each of its samples."""
 
-    def __init__(self, jobs: list[EpisodeJob], scored_by: dict[str, list[int]]):
-        self.jobs, self.scored_by = jobs, scored_by
+    jobs: list[EpisodeJob]
+    scored_by: dict[str, list[int]]
+
+
+class Pairing(Protocol):
+    """Who plays whom: what the loop asks of `Solo` and `train.coevolve.Paired`."""
+
+    def games(self, k: int, populations: dict) -> Games:
+        """Iteration k's jobs for the sides' populations ({side: population})."""
+
+    def told(self, games: Games, results: list) -> None:
+        """After every side was told its scores (results: one per job, None where a deadline skipped it)."""
+
+    def row(self, team: str, games: Games, results: list, tests) -> dict:
+        """The pairing's columns of a side's metrics row (tests: the test job's result, or None)."""
+
+    def after(self, iteration: int, sides: list[Side]) -> None:
+        """At the end of an iteration, before the rows: e.g. the opponent pools take their snapshots."""
+
+    def metadata(self, team: str) -> dict:
+        """What a side's policy files say of the pairing."""
+
+    def state(self) -> dict:
+        """Its checkpoint arrays."""
+
+    def load(self, state: dict, iteration: int) -> None:
+        """Restores what state() saved, from a checkpoint at `iteration`."""
 
 
 class Solo:
     """The pairing of a run with one side: sample i plays the mission's own opponents on the episode seeds
     of (iteration, i). A deadline (Ray) may skip samples; the fraction skipped is logged and checkpointed."""
-
-    columns: list[str] = []
 
     def __init__(self, seed: int, episodes_per_sample: int):
         self.seed, self.m = seed, episodes_per_sample
@@ -94,7 +120,7 @@ class Solo:
 
 class Training:
     """The one loop over sides. A subclass chooses the sides and their pairing (`Trainer`: one side, solo;
-    `train.coevolve.Coevolver`: one side per team, paired) and calls `_start`."""
+    `train.coevolve.Coevolver`: one side per team, paired) and sets `sides` and `pairing`."""
 
     def __init__(self, config, train: TrainConfig, resume: bool, progress: bool, runner, tensorboard: bool):
         self.config, self.train = config, train  # config: what config.json records (TrainConfig or more)
@@ -107,7 +133,7 @@ class Training:
         # be the user's own project or none.
         self.commit = build_info.COMMIT
         self.sides: list[Side] = []
-        self.pairing = None
+        self.pairing: Pairing | None = None
 
     def _check_folder(self) -> None:
         prepare_folder(self.folder, self.config, self.resume, self.mission)
@@ -117,8 +143,8 @@ class Training:
         x0 = initial_vector(self.sim, layout, network, init)
         optimizer = make_run_optimizer(layout, x0, mission_blocks, settings)
         blocks = block_columns(layout)
-        if folder != self.folder:
-            rf.inside(self.folder, folder / rf.METRICS_JSONL)
+        for name in (rf.METRICS_JSONL, rf.METRICS_CSV):
+            rf.inside(self.folder, folder / name)
         metrics = rf.MetricsLog(folder, COLUMNS + extra_columns + blocks)
         slices = dict(layout.slices()) if blocks else {}
         return Side(team, layout, network, folder, prefix, noise, optimizer, metrics, block_slices=slices)
