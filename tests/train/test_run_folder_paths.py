@@ -8,9 +8,9 @@ from pathlib import Path
 import pytest
 import yaml
 
+from swarm_evolve.train import TrainConfig
 from swarm_evolve.train import run_folder as rf
 from swarm_evolve.train.coevolve import CoevolveConfig, Coevolver
-from swarm_evolve.train import TrainConfig
 
 TWO_TEAMS = Path(__file__).parents[1] / "evaluate" / "missions" / "two_policies.yaml"
 

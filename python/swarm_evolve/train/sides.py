@@ -11,9 +11,9 @@ from typing import Callable
 
 import numpy as np
 
+from swarm_evolve import policy as policy_files
 from swarm_evolve.layout import Layout
 from swarm_evolve.layout.files import load_member, save_member
-from swarm_evolve import policy as policy_files
 from swarm_evolve.optim import Optimizer
 from swarm_evolve.sim import PolicyInfo, Simulator
 from swarm_evolve.train import run_folder as rf
