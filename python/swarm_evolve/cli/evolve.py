@@ -8,7 +8,7 @@ import sys
 from swarm_evolve.cli.common import UserError, add_version, guarded, stop_on_sigterm
 
 _KEYS = ("algo", "iterations", "population", "sigma", "lr", "workers", "out", "seed", "episodes_per_sample",
-         "test_every", "test_episodes", "policy", "team", "init", "backend", "address", "deadline")
+         "test_every", "test_episodes", "policy", "team", "backend", "address", "deadline")
 
 
 def _defaults(key: str) -> str:
@@ -64,7 +64,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--policy", help="policy block to train (default: the mission's only one; a mission with an "
                                          "optimize section declares its own member)")
     parser.add_argument("--team", help="team whose score is the fitness (default: the one running the policy)")
-    parser.add_argument("--init", metavar="POLICY.npz", help="start from this policy file (e.g. a best.npz)")
+    parser.add_argument("--init", action="append", metavar="[TEAM=]POLICY.npz",
+                        help="start from this policy or member file (e.g. a best.npz); with --coevolve, "
+                             "TEAM=FILE, once per team that does not start from scratch")
     parser.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
                         help="algorithm option, e.g. --option elite_frac=0.1 (repeatable)")
     coevolve = parser.add_argument_group("co-evolution", "train both teams' policies at once (paper Sec. IV-B)")
@@ -112,18 +114,38 @@ def _options(items: list[str]) -> dict:
 _COEVOLVE_KEYS = ("coevolve", "pool_prob", "pool_every", "pool_size", "pool_sampling")
 
 
+def _init(items: list[str], coevolve: bool):
+    """--init: one file for a solo run; TEAM=FILE per team for co-evolution."""
+    if not coevolve:
+        if len(items) > 1:
+            raise UserError(f"--init given {len(items)} times; a solo run starts from one file")
+        return items[0]
+    inits = {}
+    for item in items:
+        team, sep, path = item.partition("=")
+        if not sep or not team or not path:
+            raise UserError(f"--init {item}: --coevolve starts each team on its own; expected TEAM=FILE")
+        inits[team] = path
+    return inits
+
+
 def _coevolve(config, pool_values: dict, args) -> int:
     from swarm_evolve.train.coevolve import CoevolveConfig, Coevolver
     from swarm_evolve.train.opponent_pool import PoolConfig
 
     pool = PoolConfig(**{key[len("pool_"):]: value for key, value in pool_values.items()})
-    rows = Coevolver(CoevolveConfig(config, pool), resume=args.resume, progress=not args.quiet).run()
-    if not any(rows.values()):
-        print(f"{config.out} already has {config.iterations} iterations; nothing to do")
-        return 0
-    medians = ", ".join(f"{team} {team_rows[-1]['train_median']:.4g}" for team, team_rows in rows.items())
-    last = next(iter(rows.values()))[-1]["iteration"]
-    print(f"iteration {last}: train medians {medians}; run folder {config.out}")
+    coevolver = Coevolver(CoevolveConfig(config, pool), resume=args.resume, progress=not args.quiet,
+                          tensorboard=args.tensorboard)
+    return _report(coevolver, any(coevolver.run().values()), config)
+
+
+def _report(training, trained: bool, config) -> int:
+    """The last lines: each side's scores, last test and policy files, or why nothing was trained."""
+    if trained:
+        print("\n".join(training.summary()))
+    else:
+        asked = "" if training.iteration == config.iterations else f" (--iterations {config.iterations})"
+        print(f"{config.out} already has {training.iteration} iterations{asked}; nothing to do")
     return 0
 
 
@@ -162,21 +184,17 @@ def train_main(argv: list[str]) -> int:
                 values = resume_values(values, values["out"])
                 # A co-evolution run's config.json holds its pool settings too; those given now win.
                 coevolve = {**{key: values.pop(key) for key in _COEVOLVE_KEYS if key in values}, **coevolve}
+            if args.init:
+                values["init"] = _init(args.init, bool(coevolve.get("coevolve")))
             config = from_mapping(values, args.config or "swarm-evolve")
             if coevolve.pop("coevolve", False):
                 return _coevolve(config, coevolve, args)
             if coevolve:
                 raise UserError(f"{', '.join(sorted(coevolve))}: the opponent pool is part of --coevolve")
             trainer = Trainer(config, resume=args.resume, progress=not args.quiet, tensorboard=args.tensorboard)
-            rows = trainer.run()
+            return _report(trainer, bool(trainer.run()), config)
         except (ConfigError, TrainError, PolicyError, RunFolderError, EvaluatorError) as error:
             raise UserError(str(error)) from None
-        last = rows[-1] if rows else None
-        if last:
-            print(f"iteration {last['iteration']}: train median {last['train_median']:.4g}; run folder {config.out}")
-        else:
-            print(f"{config.out} already has {config.iterations} iterations; nothing to do")
-        return 0
 
     return guarded(body)
 
