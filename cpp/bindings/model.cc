@@ -10,6 +10,7 @@
 #include <pybind11/stl.h>
 
 #include "convert.h"
+#include "pickle.h"
 #include "engine/mlp.h"
 #include "swarm/engine.h"
 #include "swarm/registry.h"
@@ -88,7 +89,7 @@ std::vector<TunedParam> tuned_params(const std::vector<Gain>& gains) {
 
 const Model& ModelHandle::get() const { return *model; }
 
-ModelHandle::ModelHandle(const py::dict& config) : model(compile(to_config(config))) {
+ModelHandle::ModelHandle(const py::dict& config) : model(compile(to_config(config))), config(config) {
   // precision: bf16 on a machine with neither AMX nor AVX-512 BF16 runs in fp32 (issue #21).
   for (const PolicyNet& net : model->policy_nets)
     if (net.precision_fallback) {
@@ -169,7 +170,8 @@ std::vector<std::string> ModelHandle::team_names() const {
 
 // -- Data ------------------------------------------------------------------------------------------
 
-DataHandle::DataHandle(const ModelHandle& m) : model(m.model), data(make_data(*m.model)) {}
+DataHandle::DataHandle(const py::object& m)
+    : model(m.cast<const ModelHandle&>().model), model_object(m), data(make_data(*model)) {}
 
 void DataHandle::set_policy(const std::string& name, const py::handle& params) {
   const int p = net_index(*model, name);
@@ -184,7 +186,10 @@ void DataHandle::reset_policies() {
   }
 }
 
-void DataHandle::set_gains(const std::vector<Gain>& gains) { set_tuned_params(*model, data, tuned_params(gains)); }
+void DataHandle::set_gains(const std::vector<Gain>& values) {
+  set_tuned_params(*model, data, tuned_params(values));
+  gains = values;
+}
 
 void DataHandle::reset(uint64_t seed) { swarm::reset(*model, data, seed); }
 
@@ -310,10 +315,14 @@ void bind_model(py::module_& m) {
       .def_property_readonly("dt", [](const ModelHandle& h) { return h.get().dt; })
       .def_property_readonly("max_steps", [](const ModelHandle& h) { return h.get().max_steps; })
       .def("initial_policy", &ModelHandle::initial_policy, py::arg("name"))
-      .def("policy_forward", &ModelHandle::policy_forward, py::arg("name"), py::arg("params"), py::arg("obs"));
+      .def("policy_forward", &ModelHandle::policy_forward, py::arg("name"), py::arg("params"), py::arg("obs"))
+      .def_property_readonly("config", [](const ModelHandle& h) { return h.config; },
+                             "the engine configuration it was compiled from")
+      .def(py::pickle([](const ModelHandle& h) { return py::make_tuple(h.config); },
+                      [](const py::tuple& state) { return ModelHandle(state[0].cast<py::dict>()); }));
 
   py::class_<DataHandle>(m, "Data", "One episode's state: reset per seed, stepped in two phases.")
-      .def(py::init<const ModelHandle&>(), py::arg("model"), py::keep_alive<1, 2>())
+      .def(py::init([](const py::object& model) { return DataHandle(model); }), py::arg("model"))
       .def("set_policy", &DataHandle::set_policy, py::arg("name"), py::arg("params"))
       .def("reset_policies", &DataHandle::reset_policies)
       .def("set_gains", &DataHandle::set_gains, py::arg("gains"),
@@ -325,6 +334,18 @@ void bind_model(py::module_& m) {
       .def("group_stats", [](const DataHandle& h) { return group_stats_as_python(*h.model, h.data); },
            "the statistics per entity group, as score() left them")
       .def("run", &DataHandle::run, py::arg("seed"), py::arg("record") = false, py::arg("profile") = false)
+      // A pickled Data is its Model, its gains and the bytes of its state (pickle.h): the copy continues
+      // the episode to the same bits as the original.
+      .def(py::pickle(
+          [](const DataHandle& h) {
+            return py::make_tuple(h.model_object, py::cast(h.gains), py::bytes(save_state(h.data)));
+          },
+          [](const py::tuple& state) {
+            DataHandle h(state[0]);
+            h.set_gains(state[1].cast<std::vector<Gain>>());
+            load_state(*h.model, h.data, state[2].cast<std::string>());
+            return h;
+          }))
       .def_property_readonly("time", [](const DataHandle& h) { return h.data.time; })
       .def_property_readonly("steps", [](const DataHandle& h) { return h.data.steps; })
       .def_property_readonly("done", [](const DataHandle& h) { return h.data.done; })

@@ -20,6 +20,7 @@ using Gain = std::tuple<int, std::string, std::string, double>;
 
 struct ModelHandle {
   std::shared_ptr<const Model> model;
+  pybind11::dict config;  // what it was compiled from: a pickled Model is this, compiled again
   explicit ModelHandle(const pybind11::dict& config);
   const Model& get() const;
   int net(const std::string& name) const;
@@ -33,8 +34,10 @@ struct ModelHandle {
 
 struct DataHandle {
   std::shared_ptr<const Model> model;
+  pybind11::object model_object;  // the Python Model, so a pickled Data and its Model pickle once
   Data data;
-  explicit DataHandle(const ModelHandle& model);
+  std::vector<Gain> gains;        // as last set: a pickled Data rebuilds its tuned plugins from them
+  explicit DataHandle(const pybind11::object& model);  // a _core.Model
   void set_policy(const std::string& name, const pybind11::handle& params);
   void reset_policies();
   void set_gains(const std::vector<Gain>& gains);

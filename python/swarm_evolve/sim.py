@@ -4,6 +4,7 @@ step by step with `episode`."""
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import time
 import warnings
 from collections.abc import Mapping
@@ -15,7 +16,7 @@ import numpy as np
 from swarm_evolve import _core
 from swarm_evolve import policy as policy_files
 from swarm_evolve.errors import MissionError
-from swarm_evolve.mission import MissionSpec, load_mission
+from swarm_evolve.mission import MissionSpec, catalog, load_mission
 from swarm_evolve.replay import build_replay, save_replay
 
 STAT_NAMES = _core.STAT_NAMES  # score, then counts: the engine's TeamStats is the one list of them
@@ -86,14 +87,32 @@ def _engine_gains(gains: Mapping | None) -> list[tuple[int, str, str, float]]:
     return out
 
 
+def mission_spec(mission: MissionSpec | str | Path, overrides=None) -> MissionSpec:
+    """A loaded mission as given, else the mission file at a path or the packaged mission of a name
+    ("base_attack_small"), as the CLIs take them; raises MissionError, with the nearest packaged name, for
+    a name that is neither."""
+    if isinstance(mission, MissionSpec):
+        if overrides:
+            raise ValueError("overrides apply when loading a mission file; pass a path, or load it with them")
+        return mission
+    path = catalog.resolve_mission(str(mission))
+    bare = Path(path)
+    if not bare.exists() and len(bare.parts) == 1 and bare.suffix.lower() in ("", *catalog.SUFFIXES):
+        names = list(catalog.packaged_missions())
+        close = difflib.get_close_matches(bare.stem, names, n=1)
+        hint = f"did you mean '{close[0]}'? " if close else ""
+        raise MissionError(f"{mission}: no mission file or packaged mission of that name ({hint}packaged: "
+                           f"{', '.join(names)})", file=str(mission))
+    return load_mission(path, overrides)
+
+
 class Simulator:
-    """A compiled mission. Compiling happens once; each `run` resets the engine from its seed."""
+    """A compiled mission. Compiling happens once; each `run` resets the engine from its seed.
+
+    `mission` is a MissionSpec, a mission file's path or a packaged mission's name (see `mission_spec`)."""
 
     def __init__(self, mission: MissionSpec | str | Path, overrides=None):
-        if not isinstance(mission, MissionSpec):
-            mission = load_mission(mission, overrides)
-        elif overrides:
-            raise ValueError("overrides apply when loading a mission file; pass a path, or load it with them")
+        mission = mission_spec(mission, overrides)
         self.mission = mission
         try:
             self._model = _core.Model(mission.engine_config())
@@ -101,6 +120,15 @@ class Simulator:
             # Checks only the engine can make (e.g. a policy's layers against the observation size) are
             # mission errors too: one line at the CLI, not a traceback.
             raise MissionError(f"{mission.source}: {error}", file=mission.source) from None
+        self.__setstate__({"mission": mission, "model": self._model})
+
+    def __getstate__(self) -> dict:
+        # The mission and its compiled Model (which pickles as the configuration it was compiled from);
+        # the buffers run() and rollout() reuse are made again, as they hold nothing between calls.
+        return {"mission": self.mission, "model": self._model}
+
+    def __setstate__(self, state: dict) -> None:
+        self.mission, self._model = state["mission"], state["model"]
         self._policies = {p["name"]: PolicyInfo(p["name"], tuple(p["layers"]), p["activation"], p["n_params"],
                                                 tuple(p["teams"]), p["n_agents"], p["copies"])
                           for p in self._model.policies}

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from pettingzoo.test import parallel_api_test, parallel_seed_test
 
-from swarm_evolve.env import ParallelEnv
+from swarm_evolve.env import DEATH_CAUSES, ParallelEnv
 from tests.conftest import MISSIONS
 
 SMALL_MISSIONS = [MISSIONS / "base_attack_small.yaml", MISSIONS / "team_match_small.yaml"]
@@ -66,13 +66,16 @@ def test_dead_agents_leave_with_their_cause_of_death():
         before = list(env.agents)
         _, _, terminations, truncations, infos = env.step({a: np.array([1.0, 0.0, -1.0]) for a in env.agents})
         for agent in before:
+            assert all(isinstance(v, (int, float)) for v in infos[agent].values())  # numbers only
             if terminations[agent] and infos[agent]["death"]:
-                causes[agent] = infos[agent]["death"]
+                causes[agent] = DEATH_CAUSES[infos[agent]["death"]]
                 assert agent not in env.agents
             else:
-                assert infos[agent]["death"] == ""
+                assert DEATH_CAUSES[infos[agent]["death"]] == "alive"
+            assert infos[agent]["team_score"] == env.team_stats()["blue"].score
     assert causes, "nobody died"
-    team = env.episode.result().teams["blue"]
+    team = env.team_stats()["blue"]
+    assert team == env.episode.result().teams["blue"]
     assert len(causes) == team.losses
     assert sum(c == "ground_collision" for c in causes.values()) == team.ground_collisions
     assert sum(c == "base_hit" for c in causes.values()) == team.base_hits

@@ -12,15 +12,15 @@ _CODE = {name: code for code, name in enumerate(_core.EVENT_TYPES)}
 SHOT, KILL, GROUND, MIDAIR, BASE_HIT = (_CODE[n] for n in ("shot", "kill", "ground_collision", "midair_collision",
                                                             "base_hit"))
 
-# Why an agent left the episode, by the event that removed it; an agent removed with no event had a
-# non-finite state (the engine's nonfinite stage).
-DEATHS = ("", "killed", "ground_collision", "midair_collision", "base_hit", "nonfinite")
+# Why an agent left the episode, by the event that removed it, as the integer code the infos carry (0 while
+# alive); an agent removed with no event had a non-finite state (the engine's nonfinite stage).
+DEATH_CAUSES = ("alive", "killed", "ground_collision", "midair_collision", "base_hit", "nonfinite")
 _KILLED, _GROUND, _MIDAIR, _BASE, _NONFINITE = range(1, 6)
 
 
 @dataclass(frozen=True)
 class StepEvents:
-    """Per agent row (every agent of the mission): this step's counts, and the death code into DEATHS."""
+    """Per agent row (every agent of the mission): this step's counts, and the death code into DEATH_CAUSES."""
 
     shots: np.ndarray
     hits: np.ndarray
@@ -59,3 +59,10 @@ class StepEvents:
             collisions=per_agent(kind == GROUND, a) + per_agent(midair, a) + per_agent(midair, b),
             death=np.where(died, death, 0),
         )
+
+    def add(self, later: "StepEvents") -> "StepEvents":
+        """The counts of this step and a later one together (an env step of several engine steps); an agent
+        dies once, so its death is whichever step's is set."""
+        return StepEvents(self.shots + later.shots, self.hits + later.hits, self.kills + later.kills,
+                          self.base_hits + later.base_hits, self.collisions + later.collisions,
+                          np.where(later.death != 0, later.death, self.death))

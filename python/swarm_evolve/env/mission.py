@@ -3,18 +3,8 @@
 from __future__ import annotations
 
 import dataclasses
-from pathlib import Path
-
 from swarm_evolve import registry
-from swarm_evolve.mission import MissionSpec, PluginSpec, load_mission
-
-
-def load(mission: MissionSpec | str | Path, overrides=None) -> MissionSpec:
-    if isinstance(mission, MissionSpec):
-        if overrides:
-            raise ValueError("overrides apply when loading a mission file; pass a path, or load it with them")
-        return mission
-    return load_mission(mission, overrides)
+from swarm_evolve.mission import MissionSpec, PluginSpec
 
 
 def check_teams(mission: MissionSpec, controlled) -> tuple[str, ...]:

@@ -13,11 +13,28 @@ from pettingzoo.utils.env import ParallelEnv as _PettingZooParallelEnv
 import swarm_evolve
 from swarm_evolve.env import mission as env_mission
 from swarm_evolve.env import rewards
-from swarm_evolve.env.events import DEATHS, StepEvents
+from swarm_evolve.env import spaces as env_spaces
+from swarm_evolve.env.events import DEATH_CAUSES, StepEvents
 from swarm_evolve.env.frames import FrameRecorder
 from swarm_evolve.mission import MissionSpec
+from swarm_evolve.sim import mission_spec
 
 ACTION_SIZE = 3  # the policy's outputs: the `external` autonomy's policy_outputs input
+
+
+def engine_steps_per_action(agent_hz: float | None, dt: float) -> int:
+    """How many engine steps one env step spans: the engine's rate (1 / run.dt) over `agent_hz`, which must
+    divide it into a whole number; None acts at every engine step."""
+    if agent_hz is None:
+        return 1
+    engine_hz = 1.0 / dt
+    ratio = engine_hz / agent_hz if isinstance(agent_hz, (int, float)) and agent_hz > 0 else float("nan")
+    steps = round(ratio) if np.isfinite(ratio) else 0
+    if steps < 1 or abs(ratio - steps) > 1e-9 * ratio:
+        rates = [f"{engine_hz / k:g}" for k in range(1, 11) if abs(engine_hz / k - round(engine_hz / k)) < 1e-9]
+        raise ValueError(f"agent_hz must divide the engine's rate of {engine_hz:g} Hz (run.dt {dt:g} s) into a whole "
+                         f"number of engine steps, got {agent_hz!r}; for example {', '.join(rates) or f'{engine_hz:g}'}")
+    return steps
 
 
 class ParallelEnv(_PettingZooParallelEnv):
@@ -32,11 +49,12 @@ class ParallelEnv(_PettingZooParallelEnv):
     """
 
     metadata = {"name": "swarm_v0", "render_modes": ["rgb_array"], "is_parallelizable": True}
+    DEATH_CAUSES = DEATH_CAUSES  # the names of infos[agent]["death"]'s codes
 
     def __init__(self, mission: MissionSpec | str | Path, controlled=("blue",), reward: str = "team",
                  policies: dict | None = None, overrides=None, render_mode: str | None = None,
-                 render_size: tuple[int, int] = (640, 480)):
-        spec = env_mission.load(mission, overrides)
+                 render_size: tuple[int, int] = (640, 480), agent_hz: float | None = None):
+        spec = mission_spec(mission, overrides)
         self.controlled = env_mission.check_teams(spec, controlled)
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
@@ -63,11 +81,13 @@ class ParallelEnv(_PettingZooParallelEnv):
         self.agents: list[str] = []
         self._live_rows = self._rows[:0]  # the engine rows of self.agents, in the same order
 
-        obs_space = spaces.Box(-np.inf, np.inf, (model.obs_size,), np.float32)
+        obs_space = env_spaces.observation_space(model.obs_size)
         self.observation_spaces = {name: obs_space for name in names}
+        self.state_space = env_spaces.state_space(model.n_agent)
         self.action_spaces = {name: spaces.Box(-1.0, 1.0, (ACTION_SIZE,), np.float32) for name in names}
 
         self._max_steps = model.max_steps
+        self._repeat = engine_steps_per_action(agent_hz, model.dt)
         self._seeds = np.random.default_rng(spec.run.seed)  # episode seeds for reset() without a seed
         self._frames = FrameRecorder(spec, model, render_size) if render_mode == "rgb_array" else None
         self.episode = None  # the swarm_evolve.Episode being stepped, once reset
@@ -85,6 +105,13 @@ class ParallelEnv(_PettingZooParallelEnv):
     def action_space(self, agent: str) -> spaces.Box:
         return self.action_spaces[self._check_name(agent)]
 
+    def state(self) -> np.ndarray:
+        """The global state for a centralised critic (MAPPO, QMIX): every agent of the mission, controlled or
+        not, by engine row, then the episode's clock; the layout is swarm_evolve.env.spaces.state's."""
+        if self.episode is None:
+            raise ValueError("no episode yet; call reset()")
+        return env_spaces.state(self.episode, self._max_steps)
+
     def _check_name(self, agent: str) -> str:
         if agent not in self._row:
             raise KeyError(f"no agent '{agent}'; expected one of {', '.join(self.possible_agents)}")
@@ -94,6 +121,30 @@ class ParallelEnv(_PettingZooParallelEnv):
         """Starts an episode from `seed`. Without one, the seed is drawn from a sequence seeded by the last
         seed given (by the mission's run.seed before any), so a run of resets is reproducible. No options
         are used; any are accepted, as the API requires."""
+        self._begin_reset(seed)
+        obs = self.episode.observe()
+        return self._observations(obs, self.agents, self._rows), self._end_reset()
+
+    def step(self, actions: dict):
+        self._check_running()
+        live = self.agents
+        self._begin_step(self._action_array(actions, live))
+        for repeat in range(self._repeat):
+            if repeat:
+                self.episode.observe()
+            self.episode.advance()
+            self._collect()
+            if self.episode.done:
+                break
+        obs = self.episode.observe()  # of the state this step ended in, even when the episode has ended
+        rows, reward, terminated, truncated, infos = self._end_step()
+        return (self._observations(obs, live, rows), dict(zip(live, reward[rows].tolist())),
+                dict(zip(live, terminated.tolist())), dict(zip(live, truncated.tolist())), infos)
+
+    # The phases of reset() and step(), apart so that the vector form (swarm_evolve.env.vector) runs the
+    # engine's part of many envs in one call between them.
+
+    def _begin_reset(self, seed: int | None) -> None:
         if seed is not None:
             self._seeds = np.random.default_rng(seed)
         else:
@@ -101,44 +152,53 @@ class ParallelEnv(_PettingZooParallelEnv):
         self.episode = self.simulator.episode(seed, self._policies)
         self._reward.reset()
         self.agents, self._live_rows = list(self.possible_agents), self._rows
-        obs = self.episode.observe()
+
+    def _end_reset(self) -> dict:
+        """After the episode's first observation: the infos of reset()."""
         if self._frames is not None:
             self._frames.reset(self.episode)
         none = np.zeros(self.simulator.n_agents, dtype=bool)
-        return (self._observations(obs, self.agents, self._rows),
-                self._infos(StepEvents.count([], len(none), none), self.episode.result().teams, self.agents,
-                            self._rows))
+        return self._infos(StepEvents.count([], len(none), none), self.episode.result().teams, self.agents,
+                           self._rows)
 
-    def step(self, actions: dict):
-        episode = self.episode
-        if episode is None or not self.agents:
+    def _check_running(self) -> None:
+        if self.episode is None or not self.agents:
             raise ValueError("the episode has ended (or was never started); call reset()")
-        live, rows = self.agents, self._live_rows
-        episode.action[rows] = self._action_array(actions, live)
 
-        alive_before = episode.alive.copy()
-        episode.advance()
-        events = episode.events  # this step's; the next observe() clears them
-        alive = episode.alive
-        step_events = StepEvents.count(events, self.simulator.n_agents, alive_before & ~alive)
-        stats = episode.result().teams  # the metric's J now
-        scores = np.array([stats[name].score for name in self._team_names])
-        reward = self._reward.step(scores, episode.pos, alive, step_events)
+    def _begin_step(self, actions: np.ndarray) -> None:
+        """Writes the live agents' actions (checked, in self.agents' order); the engine steps next."""
+        episode = self.episode
+        episode.action[self._live_rows] = actions
+        self._alive_before = episode.alive.copy()
+        self._alive_now = self._alive_before
+        self._events = None
+
+    def _collect(self) -> None:
+        """After each engine step of an env step: its events, before the next observation clears them."""
+        episode = self.episode
+        events, alive = episode.events, episode.alive.copy()
+        counted = StepEvents.count(events, self.simulator.n_agents, self._alive_now & ~alive)
+        self._events = counted if self._events is None else self._events.add(counted)
+        self._alive_now = alive
         if self._frames is not None:
             self._frames.record(episode, events)
 
-        obs = episode.observe()  # of the state this step ended in, even when the episode has ended
+    def _end_step(self):
+        """After the step's last observation: the live agents' rows, every row's reward, and the live
+        agents' terminations, truncations and infos; agents that finished leave self.agents."""
+        episode, live, rows = self.episode, self.agents, self._live_rows
+        stats = episode.result().teams  # the metric's J now
+        scores = np.array([stats[name].score for name in self._team_names])
+        alive = self._alive_now
+        reward = self._reward.step(scores, episode.pos, alive, self._events)
         truncated_all = episode.done and episode.steps >= self._max_steps
         ended_all = episode.done and not truncated_all
         dead = ~alive[rows]
         finished = dead | ended_all | truncated_all
-        terminations = dict(zip(live, (dead | ended_all).tolist()))
-        truncations = dict(zip(live, (~dead & truncated_all).tolist()))
         if finished.any():
             self.agents = [name for name, gone in zip(live, finished.tolist()) if not gone]
             self._live_rows = rows[~finished]
-        return (self._observations(obs, live, rows), dict(zip(live, reward[rows].tolist())), terminations,
-                truncations, self._infos(step_events, stats, live, rows))
+        return rows, reward, dead | ended_all, ~dead & truncated_all, self._infos(self._events, stats, live, rows)
 
     def _action_array(self, actions: dict, live: list[str]) -> np.ndarray:
         if not isinstance(actions, dict):
@@ -177,13 +237,21 @@ class ParallelEnv(_PettingZooParallelEnv):
         return dict(zip(names, obs[rows]))  # one copy; each agent's observation is a row of it
 
     def _infos(self, events: StepEvents, stats: dict, names: list[str], rows: np.ndarray) -> dict:
-        """Per agent: this step's shots, hits (shots whose hit roll succeeded), kills and base hits, why it
-        died ("" while alive), and its team's statistics so far (a swarm_evolve.sim.TeamResult)."""
+        """Per agent, numbers only (so RL libraries turn them into tensors): this step's shots, hits (shots
+        whose hit roll succeeded), kills and base hits, why it died (a code into DEATH_CAUSES, 0 while
+        alive), and its team's score so far. The team's other statistics: team_stats()."""
         columns = zip(events.shots[rows].tolist(), events.hits[rows].tolist(), events.kills[rows].tolist(),
                       events.base_hits[rows].tolist(), events.death[rows].tolist())
-        return {name: {"shots": shots, "hits": hits, "kills": kills, "base_hits": base_hits,
-                       "death": DEATHS[death], "team": stats[self._team[name]]}
+        return {name: {"shots": shots, "hits": hits, "kills": kills, "base_hits": base_hits, "death": death,
+                       "team_score": stats[self._team[name]].score}
                 for name, (shots, hits, kills, base_hits, death) in zip(names, columns)}
+
+    def team_stats(self) -> dict:
+        """Every team's statistics so far ({team: swarm_evolve.sim.TeamResult}: score, kills, losses, base
+        hits, collisions, shots, hits, survivors), as `swarm-run` reports them at the end."""
+        if self.episode is None:
+            raise ValueError("no episode yet; call reset()")
+        return self.episode.result().teams
 
     def render(self) -> np.ndarray:
         if self._frames is None:
