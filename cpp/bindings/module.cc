@@ -1,5 +1,5 @@
 // swarm._core: the engine's Python face. Conversions live in convert.cc, the Model/Data/Rollout handles
-// in model.cc, test hooks in testing.cc (as _core._testing); this file only assembles the module.
+// in model.cc, the vector env's lockstep in lockstep.cc, test hooks in testing.cc (as _core._testing); this file only assembles the module.
 #include <pybind11/pybind11.h>
 
 #include "convert.h"
@@ -11,6 +11,7 @@ namespace py = pybind11;
 
 namespace swarm::bindings {
 void bind_testing(py::module_& t);
+void bind_lockstep(py::module_& m);
 
 // The instruction set the engine was compiled for, as far as it changes results: whether a * b + c may be
 // contracted into one FMA (one rounding instead of two), and Eigen's packet width, which sets the order of
@@ -50,6 +51,7 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "swarm engine (private; use the swarm package)";
   m.def("plugin_registry", &registry_as_python, "Every plugin's kind, name, doc and parameter table.");
   bind_model(m);
+  bind_lockstep(m);
   py::module_ testing = m.def_submodule("_testing");
   bind_testing(testing);
   m.attr("OBS_SIZE") = kObsSize;

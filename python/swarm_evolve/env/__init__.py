@@ -14,6 +14,7 @@ from pettingzoo.utils.conversions import parallel_to_aec
 
 from swarm_evolve.env.events import DEATH_CAUSES
 from swarm_evolve.env.parallel import ParallelEnv
+from swarm_evolve.env.vector import VectorEnv
 
 
 def parallel_env(mission, **kwargs) -> ParallelEnv:
@@ -27,4 +28,4 @@ def env(mission, **kwargs):
     return parallel_to_aec(ParallelEnv(mission, **kwargs))
 
 
-__all__ = ["DEATH_CAUSES", "ParallelEnv", "env", "parallel_env"]
+__all__ = ["DEATH_CAUSES", "ParallelEnv", "VectorEnv", "env", "parallel_env"]

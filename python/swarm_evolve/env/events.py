@@ -33,6 +33,9 @@ class StepEvents:
     def count(cls, events: list, n_agent: int, died: np.ndarray) -> "StepEvents":
         """`events`: the engine's (type, time, a, b, team, hit) tuples of one step; `died`: the rows alive
         before the step and not after it."""
+        if not events and not died.any():  # most steps: nothing happened
+            zeros = np.zeros(n_agent, dtype=np.int64)
+            return cls(zeros, zeros, zeros, zeros, zeros, zeros)
         if events:
             table = np.asarray(events, dtype=np.float64)
             kind, a, b, hit = table[:, 0].astype(int), table[:, 2].astype(int), table[:, 3].astype(int), table[:, 5]

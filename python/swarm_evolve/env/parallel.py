@@ -4,6 +4,7 @@ flies them: each controlled agent's action goes through the `external` autonomy,
 
 from __future__ import annotations
 
+import copy
 from pathlib import Path
 
 import numpy as np
@@ -160,6 +161,19 @@ class ParallelEnv(_PettingZooParallelEnv):
         none = np.zeros(self.simulator.n_agents, dtype=bool)
         return self._infos(StepEvents.count([], len(none), none), self.episode.result().teams, self.agents,
                            self._rows)
+
+    def _sibling(self) -> "ParallelEnv":
+        """Another env of this one's compiled mission and opponents' parameters, with its own episode,
+        rewards and seed sequence (the vector form's episodes)."""
+        other = copy.copy(self)
+        other._reward = copy.deepcopy(self._reward)
+        other._seeds = np.random.default_rng(self.simulator.mission.run.seed)
+        other.episode, other.agents, other._live_rows = None, [], self._rows[:0]
+        return other
+
+    def _live_index(self) -> np.ndarray:
+        """The live agents' positions in possible_agents."""
+        return np.searchsorted(self._rows, self._live_rows)
 
     def _check_running(self) -> None:
         if self.episode is None or not self.agents:
