@@ -100,9 +100,10 @@ def mission_spec(mission: MissionSpec | str | Path, overrides=None) -> MissionSp
     if not bare.exists() and len(bare.parts) == 1 and bare.suffix.lower() in ("", *catalog.SUFFIXES):
         names = list(catalog.packaged_missions())
         close = difflib.get_close_matches(bare.stem, names, n=1)
-        hint = f"did you mean '{close[0]}'? " if close else ""
-        raise MissionError(f"{mission}: no mission file or packaged mission of that name ({hint}packaged: "
-                           f"{', '.join(names)})", file=str(mission))
+        if close or not bare.suffix:  # a file name with nothing like it packaged: "mission file not found"
+            hint = f"did you mean '{close[0]}'? " if close else ""
+            raise MissionError(f"{mission}: no mission file or packaged mission of that name ({hint}packaged: "
+                               f"{', '.join(names)})", file=str(mission))
     return load_mission(path, overrides)
 
 
