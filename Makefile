@@ -44,9 +44,12 @@ $(BIN)/activate:
 	$(BIN)/pip install -q "scikit-build-core>=0.10" "pybind11>=2.12" ninja cmake
 
 # The test extra: pytest, pycma, Ray, the env extra (pettingzoo, gymnasium) and tensorboardX, so the
-# optional sep-CMA baseline, the Ray backend, swarm_evolve.env and --tensorboard are tested too.
+# optional sep-CMA baseline, the Ray backend, swarm_evolve.env and --tensorboard are tested too; then the
+# rl extra as pyproject.toml lists it (torch CPU, Stable-Baselines3, SuperSuit, TorchRL), so the env's
+# tests with those clients run too.
 test-python: $(BIN)/activate
 	$(BIN)/pip install -q "pytest>=7" "cma>=3.3" "ray>=2.9" "pettingzoo>=1.24" "gymnasium>=0.29" "tensorboardX>=2.6"
+	$(BIN)/pip install -q $$($(BIN)/python -c "import tomllib; print(' '.join(tomllib.load(open('pyproject.toml', 'rb'))['project']['optional-dependencies']['rl']))")
 
 install: debs $(BIN)/activate
 	$(BIN)/pip install -q --no-build-isolation -Cbuild-dir=build/release .

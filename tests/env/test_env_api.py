@@ -53,8 +53,12 @@ def test_time_limit_truncates_every_live_agent():
         _, _, terminations, truncations, _ = env.step(zero_actions(env))
     assert env.episode.done and env.agents == []
     assert all(truncations.values()) and not any(terminations.values())
+    # No agent is left: an empty step does nothing (as PettingZoo's converted envs), an action is an error.
+    assert env.step({}) == ({}, {}, {}, {}, {})
     with pytest.raises(ValueError, match="reset"):
-        env.step({})
+        env.step({"blue_0": np.zeros(3)})
+    with pytest.raises(ValueError, match="reset"):
+        ParallelEnv(MISSIONS / "base_attack_small.yaml").step({})
 
 
 def test_dead_agents_leave_with_their_cause_of_death():

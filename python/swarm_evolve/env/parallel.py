@@ -127,6 +127,10 @@ class ParallelEnv(_PettingZooParallelEnv):
         return self._observations(obs, self.agents, self._rows), self._end_reset()
 
     def step(self, actions: dict):
+        if self.episode is not None and not self.agents and isinstance(actions, dict) and not actions:
+            # No agent left and no action: nothing happens, as in PettingZoo's own converted envs (SuperSuit's
+            # black_death_v3 makes this call once after an episode ends, then resets).
+            return {}, {}, {}, {}, {}
         self._check_running()
         live = self.agents
         self._begin_step(self._action_array(actions, live))
