@@ -35,8 +35,8 @@ def test_a_policy_for_a_controlled_team():
 
 
 def test_an_unknown_render_mode():
-    with pytest.raises(ValueError, match="render_mode must be None or 'rgb_array', got 'human'"):
-        ParallelEnv(SMALL, render_mode="human")
+    with pytest.raises(ValueError, match="render_mode must be None, 'rgb_array' or 'human', got 'movie'"):
+        ParallelEnv(SMALL, render_mode="movie")
 
 
 def test_stepping_before_reset():
@@ -90,7 +90,3 @@ def test_an_unknown_agent_name_for_a_space(env):
     with pytest.raises(KeyError, match="no agent 'red_0'; expected one of blue_0"):
         env.action_space("red_0")
 
-
-def test_render_needs_the_rgb_array_mode(env):
-    with pytest.raises(ValueError, match="render_mode='rgb_array'"):
-        env.render()

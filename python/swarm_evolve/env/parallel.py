@@ -7,6 +7,7 @@ from __future__ import annotations
 import copy
 from pathlib import Path
 
+import gymnasium
 import numpy as np
 from gymnasium import spaces
 from pettingzoo.utils.env import ParallelEnv as _PettingZooParallelEnv
@@ -15,6 +16,7 @@ import swarm_evolve
 from swarm_evolve.env import mission as env_mission
 from swarm_evolve.env import rewards
 from swarm_evolve.env import spaces as env_spaces
+from swarm_evolve.env import window
 from swarm_evolve.env.events import DEATH_CAUSES, StepEvents
 from swarm_evolve.env.frames import FrameRecorder
 from swarm_evolve.mission import MissionSpec
@@ -29,7 +31,8 @@ def engine_steps_per_action(agent_hz: float | None, dt: float) -> int:
     if agent_hz is None:
         return 1
     engine_hz = 1.0 / dt
-    ratio = engine_hz / agent_hz if isinstance(agent_hz, (int, float)) and agent_hz > 0 else float("nan")
+    number = isinstance(agent_hz, (int, float)) and not isinstance(agent_hz, bool)
+    ratio = engine_hz / agent_hz if number and agent_hz > 0 else float("nan")
     steps = round(ratio) if np.isfinite(ratio) else 0
     if steps < 1 or abs(ratio - steps) > 1e-9 * ratio:
         rates = [f"{engine_hz / k:g}" for k in range(1, 11) if abs(engine_hz / k - round(engine_hz / k)) < 1e-9]
@@ -45,11 +48,13 @@ class ParallelEnv(_PettingZooParallelEnv):
 
     reward="team" gives each agent its team's change in J per step; reward="agent" credits kills and base
     hits to the agent that made them and keeps the distance term per agent (see swarm_evolve.env.rewards).
-    Actions are the 3 policy outputs, clipped to [-1, 1]. render_mode="rgb_array" records the episode and
-    draws its latest frame with the replay viewer's renderer.
+    Actions are the 3 policy outputs, clipped to [-1, 1]. `agent_hz` (as PyFlyt's) makes one env step span
+    several engine steps with the same action (the engine's rate 1 / run.dt over agent_hz, a whole number);
+    rewards and event counts then cover the whole span. render_mode="rgb_array" records the episode and
+    draws its latest frame with the replay viewer's renderer; "human" shows those frames in a live window.
     """
 
-    metadata = {"name": "swarm_v0", "render_modes": ["rgb_array"], "is_parallelizable": True}
+    metadata = {"name": "swarm_v0", "render_modes": ["rgb_array", "human"], "is_parallelizable": True}
     DEATH_CAUSES = DEATH_CAUSES  # the names of infos[agent]["death"]'s codes
 
     def __init__(self, mission: MissionSpec | str | Path, controlled=("blue",), reward: str = "team",
@@ -58,7 +63,9 @@ class ParallelEnv(_PettingZooParallelEnv):
         spec = mission_spec(mission, overrides)
         self.controlled = env_mission.check_teams(spec, controlled)
         if render_mode not in (None, *self.metadata["render_modes"]):
-            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+            raise ValueError(f"render_mode must be None, 'rgb_array' or 'human', got {render_mode!r}")
+        if render_mode == "human":
+            window.check_display()
         self.render_mode = render_mode
         self.simulator = swarm_evolve.Simulator(env_mission.with_external(spec, self.controlled))
         model = self.simulator.model
@@ -89,8 +96,10 @@ class ParallelEnv(_PettingZooParallelEnv):
 
         self._max_steps = model.max_steps
         self._repeat = engine_steps_per_action(agent_hz, model.dt)
+        self.metadata = {**self.metadata, "render_fps": 1.0 / (model.dt * self._repeat)}  # one frame per env step
         self._seeds = np.random.default_rng(spec.run.seed)  # episode seeds for reset() without a seed
-        self._frames = FrameRecorder(spec, model, render_size) if render_mode == "rgb_array" else None
+        self._frames = FrameRecorder(spec, model, render_size) if render_mode is not None else None
+        self._window = None  # opened by the first frame of render_mode="human"
         self.episode = None  # the swarm_evolve.Episode being stepped, once reset
 
     def _opponent_policies(self, policies: dict | None) -> dict:
@@ -124,7 +133,10 @@ class ParallelEnv(_PettingZooParallelEnv):
         are used; any are accepted, as the API requires."""
         self._begin_reset(seed)
         obs = self.episode.observe()
-        return self._observations(obs, self.agents, self._rows), self._end_reset()
+        infos = self._end_reset()
+        if self.render_mode == "human":
+            self.render()
+        return self._observations(obs, self.agents, self._rows), infos
 
     def step(self, actions: dict):
         if self.episode is not None and not self.agents and isinstance(actions, dict) and not actions:
@@ -143,6 +155,8 @@ class ParallelEnv(_PettingZooParallelEnv):
                 break
         obs = self.episode.observe()  # of the state this step ended in, even when the episode has ended
         rows, reward, terminated, truncated, infos = self._end_step()
+        if self.render_mode == "human":
+            self.render()
         return (self._observations(obs, live, rows), dict(zip(live, reward[rows].tolist())),
                 dict(zip(live, terminated.tolist())), dict(zip(live, truncated.tolist())), infos)
 
@@ -165,6 +179,9 @@ class ParallelEnv(_PettingZooParallelEnv):
         none = np.zeros(self.simulator.n_agents, dtype=bool)
         return self._infos(StepEvents.count([], len(none), none), self.episode.result().teams, self.agents,
                            self._rows)
+
+    def __getstate__(self) -> dict:
+        return {**self.__dict__, "_window": None}  # a copy opens a window of its own when it draws
 
     def _sibling(self) -> "ParallelEnv":
         """Another env of this one's compiled mission and opponents' parameters, with its own episode,
@@ -271,14 +288,28 @@ class ParallelEnv(_PettingZooParallelEnv):
             raise ValueError("no episode yet; call reset()")
         return self.episode.result().teams
 
-    def render(self) -> np.ndarray:
+    def render(self) -> np.ndarray | None:
+        """The latest frame: an (height, width, 3) uint8 array with render_mode="rgb_array"; drawn in the
+        window with "human" (which reset() and step() also do), returning None. Without a render mode it
+        warns and returns None, as Gymnasium's envs do."""
         if self._frames is None:
-            raise ValueError("render() draws frames only with render_mode='rgb_array'; make the env with it")
+            gymnasium.logger.warn("render() was called without a render mode; make the env with "
+                                  "render_mode='rgb_array' (frames as arrays) or 'human' (a window)")
+            return None
         if self.episode is None:
             raise ValueError("nothing to render before reset()")
-        return self._frames.frame()
+        frame = self._frames.frame()
+        if self.render_mode == "rgb_array":
+            return frame
+        if self._window is None:
+            self._window = window.Window(self.simulator.mission.name, self.metadata["render_fps"])
+        self._window.show(frame)
+        return None
 
     def close(self) -> None:
+        if self._window is not None:
+            self._window.close()
+            self._window = None
         self.episode = None
         self.agents, self._live_rows = [], self._rows[:0]
 
