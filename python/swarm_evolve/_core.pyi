@@ -28,9 +28,12 @@ def plugin_registry() -> list[dict[str, Any]]:
     tunable, scale}], pairs_with}."""
 
 class Model:
-    """A compiled mission: immutable, shared by every episode."""
+    """A compiled mission: immutable, shared by every episode. Pickles as `config`, compiled again."""
     def __init__(self, config: dict[str, Any]) -> None:
         """Compiles MissionSpec.engine_config(); raises ValueError naming the bad part."""
+    @property
+    def config(self) -> dict[str, Any]:
+        """The engine configuration it was compiled from."""
     @property
     def policies(self) -> list[dict[str, Any]]:
         """Per network: {name, layers, activation, n_params (of one copy), copies (1, or one per agent that
@@ -57,7 +60,9 @@ class Model:
         """The named network's outputs (n_out, n) for observations (n_in, n), by the policy stage's kernel."""
 
 class Data:
-    """One episode's state: reset per seed, stepped in two phases. Views are zero-copy, rows are agents."""
+    """One episode's state: reset per seed, stepped in two phases. Views are zero-copy, rows are agents.
+    Pickles (and deep-copies) as its Model, its gains and the bytes of its whole state: the copy continues
+    the episode to the same bits; ValueError when the bytes do not fit the Model."""
     def __init__(self, model: Model) -> None: ...
     def set_policy(self, name: str, params: npt.NDArray[np.float32]) -> None: ...
     def reset_policies(self) -> None:
@@ -96,6 +101,15 @@ class Rollout:
             gains: list[list[tuple[int, str, str, float]]] = ...) -> list[dict[str, Any]]:
         """Episode b plays members[b] on seeds[b], with gains[b] as Data.set_gains takes them (none when
         gains is empty), with the GIL released; results in order."""
+
+class Lockstep:
+    """One step's two phases over many episodes of one Model in one call, with the GIL released (the env's
+    vector form). The episodes must run the same parameters for each network."""
+    def __init__(self, model: Model) -> None: ...
+    def observe(self, datas: list[Data]) -> None:
+        """Every episode's sense stage, then each network once per layer over all their live agents."""
+    def advance(self, datas: list[Data]) -> None:
+        """The rest of the step for the episodes that have not ended."""
 
 class _testing:
     """Test and benchmark hooks into engine internals (not API)."""
