@@ -102,8 +102,8 @@ def mission_spec(mission: MissionSpec | str | Path, overrides=None) -> MissionSp
         close = difflib.get_close_matches(bare.stem, names, n=1)
         if close or not bare.suffix:  # a file name with nothing like it packaged: "mission file not found"
             hint = f"did you mean '{close[0]}'? " if close else ""
-            raise MissionError(f"{mission}: no mission file or packaged mission of that name ({hint}packaged: "
-                               f"{', '.join(names)})", file=str(mission))
+            raise MissionError(f"{mission}: mission not found, neither a file nor a packaged mission's name ({hint}"
+                               f"packaged: {', '.join(names)})", file=str(mission))
     return load_mission(path, overrides)
 
 

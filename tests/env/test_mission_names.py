@@ -32,7 +32,8 @@ def test_an_unknown_name_is_one_line_with_the_nearest(name, hint, tmp_path, monk
     with pytest.raises(MissionError) as error:
         Simulator(name)
     message = str(error.value)
-    assert message.startswith(f"{name}: no mission file or packaged mission of that name") and hint in message
+    assert message.startswith(f"{name}: mission not found, neither a file nor a packaged mission's name (")
+    assert hint in message
     assert "\n" not in message
 
 

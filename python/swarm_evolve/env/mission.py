@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import dataclasses
+
 from swarm_evolve import registry
 from swarm_evolve.mission import MissionSpec, PluginSpec
 

@@ -177,7 +177,7 @@ class ParallelEnv(_PettingZooParallelEnv):
         if self._frames is not None:
             self._frames.reset(self.episode)
         none = np.zeros(self.simulator.n_agents, dtype=bool)
-        return self._infos(StepEvents.count([], len(none), none), self.episode.result().teams, self.agents,
+        return self._infos(StepEvents.count([], len(none), none), self._team_scores(), self.agents,
                            self._rows)
 
     def __getstate__(self) -> dict:
@@ -222,8 +222,8 @@ class ParallelEnv(_PettingZooParallelEnv):
         """After the step's last observation: the live agents' rows, every row's reward, and the live
         agents' terminations, truncations and infos; agents that finished leave self.agents."""
         episode, live, rows = self.episode, self.agents, self._live_rows
-        stats = episode.result().teams  # the metric's J now
-        scores = np.array([stats[name].score for name in self._team_names])
+        team_scores = self._team_scores()
+        scores = np.array([team_scores[name] for name in self._team_names])
         alive = self._alive_now
         reward = self._reward.step(scores, episode.pos, alive, self._events)
         truncated_all = episode.done and episode.steps >= self._max_steps
@@ -233,7 +233,7 @@ class ParallelEnv(_PettingZooParallelEnv):
         if finished.any():
             self.agents = [name for name, gone in zip(live, finished.tolist()) if not gone]
             self._live_rows = rows[~finished]
-        return rows, reward, dead | ended_all, ~dead & truncated_all, self._infos(self._events, stats, live, rows)
+        return rows, reward, dead | ended_all, ~dead & truncated_all, self._infos(self._events, team_scores, live, rows)
 
     def _action_array(self, actions: dict, live: list[str]) -> np.ndarray:
         if not isinstance(actions, dict):
@@ -271,14 +271,18 @@ class ParallelEnv(_PettingZooParallelEnv):
     def _observations(obs: np.ndarray, names: list[str], rows: np.ndarray) -> dict:
         return dict(zip(names, obs[rows]))  # one copy; each agent's observation is a row of it
 
-    def _infos(self, events: StepEvents, stats: dict, names: list[str], rows: np.ndarray) -> dict:
+    def _team_scores(self) -> dict:
+        """{team: the metric's J now}, without building the full TeamResults (team_stats() does)."""
+        return {team: stats["score"] for team, stats in self.episode._data.score().items()}
+
+    def _infos(self, events: StepEvents, team_scores: dict, names: list[str], rows: np.ndarray) -> dict:
         """Per agent, numbers only (so RL libraries turn them into tensors): this step's shots, hits (shots
         whose hit roll succeeded), kills and base hits, why it died (a code into DEATH_CAUSES, 0 while
         alive), and its team's score so far. The team's other statistics: team_stats()."""
         columns = zip(events.shots[rows].tolist(), events.hits[rows].tolist(), events.kills[rows].tolist(),
                       events.base_hits[rows].tolist(), events.death[rows].tolist())
         return {name: {"shots": shots, "hits": hits, "kills": kills, "base_hits": base_hits, "death": death,
-                       "team_score": stats[self._team[name]].score}
+                       "team_score": team_scores[self._team[name]]}
                 for name, (shots, hits, kills, base_hits, death) in zip(names, columns)}
 
     def team_stats(self) -> dict:
