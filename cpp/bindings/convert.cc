@@ -116,6 +116,7 @@ py::dict replay_as_python(const Model& m, const Recorder& r) {
   py::array_t<bool> alive({frames, n});
   std::transform(r.alive.begin(), r.alive.end(), alive.mutable_data(), [](uint8_t a) { return a != 0; });
   out["alive"] = alive;
+  out["score"] = as_array(r.score, {frames, static_cast<py::ssize_t>(m.teams.size())});
   out["events"] = events_as_python(r.events);
   return out;
 }

@@ -26,6 +26,7 @@ def build_replay(mission, agent_team: list[int], agent_kind: list[str], raw: dic
         "vel": raw["vel"],
         "att": raw["att"],
         "alive": raw["alive"],
+        "score": raw["score"],
         "team": np.array([team_names[t] for t in agent_team], dtype=np.str_),
         "kind": np.array(agent_kind, dtype=np.str_),
         "team_names": np.array(team_names, dtype=np.str_),

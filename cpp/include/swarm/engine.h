@@ -24,9 +24,15 @@ struct Recorder {
   std::vector<double> t;
   std::vector<double> pos, vel, att;  // (T x n x 3) flattened
   std::vector<uint8_t> alive;         // (T x n)
+  std::vector<double> score;          // (T x n_team) the metric's score of each team had the episode ended there
   std::vector<Event> events;
   void reserve(const Model& model);
-  void capture(const Model& model, const Data& data);
+  // Appends one frame. The running score is the metric applied to this state; the statistics the metric
+  // writes are put back afterwards, so a recorded episode steps and ends exactly as an unrecorded one.
+  void capture(const Model& model, Data& data);
+
+ private:
+  std::vector<TeamStats> stats_, group_stats_;  // the episode's statistics while the metric scores a frame
 };
 
 // Resets, steps until an end condition holds, then scores. Records when `recorder` is not null.

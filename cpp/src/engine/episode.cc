@@ -14,15 +14,22 @@ void Recorder::reserve(const Model& m) {
   vel.reserve(frames * n * 3);
   att.reserve(frames * n * 3);
   alive.reserve(frames * n);
+  score.reserve(frames * m.teams.size());
 }
 
-void Recorder::capture(const Model& m, const Data& d) {
+void Recorder::capture(const Model& m, Data& d) {
   t.push_back(d.time);
   pos.insert(pos.end(), d.pos.data(), d.pos.data() + 3 * m.n_agent);
   vel.insert(vel.end(), d.vel.data(), d.vel.data() + 3 * m.n_agent);
   att.insert(att.end(), d.att.data(), d.att.data() + 3 * m.n_agent);
   alive.insert(alive.end(), d.alive.begin(), d.alive.end());
   events.insert(events.end(), d.events.begin(), d.events.end());
+  stats_ = d.stats;  // assignment reuses the buffers after the first frame
+  group_stats_ = d.group_stats;
+  m.metric->score(m, d);
+  for (const TeamStats& s : d.stats) score.push_back(s.score);
+  d.stats.swap(stats_);
+  d.group_stats.swap(group_stats_);
 }
 
 void run_episode(const Model& m, Data& d, uint64_t seed, Recorder* recorder) {

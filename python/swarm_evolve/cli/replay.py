@@ -26,17 +26,23 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("replay", help="replay file (.npz) written by the engine")
     parser.add_argument("--out", required=True,
                         help=f"output file; its extension picks the format: {', '.join(SUPPORTED)}")
-    parser.add_argument("--fps", type=_positive(float), default=None,
-                        help="output frames per second (default: real time, at most 50)")
-    parser.add_argument("--every", type=_positive(int), default=1, metavar="K",
-                        help="draw every K-th recorded step (frame stride; default 1)")
-    parser.add_argument("--size", default=f"{DEFAULT_SIZE[0]}x{DEFAULT_SIZE[1]}", metavar="WxH",
-                        help="frame size in pixels (default %(default)s)")
+    add_drawing_options(parser)
     parser.add_argument("--origin", metavar="LAT,LON", default=None,
                         help="Tacview only: latitude and longitude (degrees) of the replay's x = y = 0 "
                              "(default: open sea at 36,-125)")
     add_version(parser)
     return parser
+
+
+def add_drawing_options(parser: argparse.ArgumentParser) -> None:
+    """--fps, --every and --size, the drawing options of swarm-replay and of swarm-run --render."""
+    parser.add_argument("--fps", type=_positive(float), default=None,
+                        help="output frames per second (default: real time, at most 50; a GIF or MP4 at least 15)")
+    parser.add_argument("--every", type=_positive(int), default=1, metavar="K",
+                        help="draw every K-th recorded step (frame stride; default 1)")
+    parser.add_argument("--size", default=None, metavar="WxH",
+                        help=f"frame size in pixels (default {DEFAULT_SIZE[0]}x{DEFAULT_SIZE[1]}; an HTML "
+                             f"player without --size fills the browser window)")
 
 
 def main(argv: list[str] | None = None) -> int:

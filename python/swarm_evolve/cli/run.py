@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 from swarm_evolve.cli.common import UserError, add_version, guarded
+from swarm_evolve.cli.replay import add_drawing_options
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -19,7 +20,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of a summary")
     parser.add_argument("--record", metavar="REPLAY.npz", help="save the episode's replay")
     parser.add_argument("--render", metavar="OUT.gif|.mp4|.html|.acmi",
-                        help="draw the episode, or write it for Tacview (see swarm-replay)")
+                        help="draw the episode, or write it for Tacview (see swarm-replay); with --fps, --every, --size")
+    add_drawing_options(parser)
     parser.add_argument("-O", dest="overrides", action="append", default=[], metavar="KEY.PATH=VALUE",
                         help="override a mission value, e.g. -O run.duration=60 (repeatable)")
     parser.add_argument("--policy", dest="policies", action="append", default=[], metavar="TEAM=POLICY.npz",
@@ -109,9 +111,17 @@ def main(argv: list[str] | None = None) -> int:
         if args.record:
             check_output(args.record, "--record")
         if args.render:
-            from swarm_evolve.viz.render import SUPPORTED
+            from swarm_evolve.viz.errors import RenderError
+            from swarm_evolve.viz.render import SUPPORTED, parse_size
 
             check_output(args.render, "--render", SUPPORTED)
+            try:  # before the episode runs
+                if args.size:
+                    parse_size(args.size)
+            except RenderError as error:
+                raise UserError(f"--size: {error}") from None
+        elif args.size or args.fps or args.every != 1:
+            raise UserError("--fps, --every and --size draw the episode: give them with --render OUT")
         sim = Simulator(resolve_mission(args.mission), args.overrides)
         if args.check:
             print(check_report(sim))
@@ -134,7 +144,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.record:
             result.save_replay(args.record)
         if args.render:
-            render(result, args.render)
+            render(result, args)
         if args.json:
             print(json.dumps(result.to_dict()))
         else:
@@ -194,11 +204,11 @@ def check_output(path: str, flag: str, suffixes: tuple[str, ...] = ()) -> None:
         raise UserError(f"{flag} {path}: folder {folder} is not writable")
 
 
-def render(result, out: str) -> None:
+def render(result, args) -> None:
     from swarm_evolve import viz
 
     try:
-        viz.render(result.replay, out)
+        viz.render(result.replay, args.render, fps=args.fps, every=args.every, size=args.size)
     except (viz.ReplayError, viz.RenderError) as error:
         raise UserError(str(error)) from None
 

@@ -7,9 +7,9 @@ Part of the player script of swarm_evolve.viz.player_page: it uses that file's c
 SCRIPT = r"""
   function draw() {
     const f = player.frame, look = lookAt(f);
-    ctx.fillStyle = rgb(C.background); ctx.fillRect(0, 0, canvas.width, canvas.height);
+    ctx.fillStyle = rgb(C.background); ctx.fillRect(0, 0, cssSize[0], cssSize[1]);
     const drawn = player.view === "2d" ? drawFlat(f, look) : draw3d(f, look);
-    drawHeader(f);
+    const header = drawHeader(f);
     drawLegend();
     Object.assign(player, drawn, { centre: look.centre });
     ui.scrub.value = String(f);
@@ -17,7 +17,8 @@ SCRIPT = r"""
     const followPos = player.follow >= 0 ? followedPosition(f) : null;
     ui.state.textContent = JSON.stringify({
       frame: f, nFrames, t: T[f], view: player.view, follow: player.follow, followPos, zoom: player.zoom,
-      fit: player.fit, centre: look.centre, canvas: [box.left, box.top, box.width, box.height], ...drawn });
+      fit: player.fit, centre: look.centre, canvas: [box.left, box.top, box.width, box.height], header,
+      window: [window.innerWidth, window.innerHeight], ...drawn });
   }
 
   function seek(i) {
@@ -120,6 +121,8 @@ SCRIPT = r"""
   ui.zoomIn.addEventListener("click", () => zoomBy(1.5));
   ui.zoomOut.addEventListener("click", () => zoomBy(1 / 1.5));
   ui.fit.addEventListener("change", () => { setFit(ui.fit.checked); draw(); });
+  // Whenever the window changes size (also while the page was still unpacking its tracks), lay it out again.
+  new ResizeObserver(() => { resize(); if (player.ready) draw(); }).observe(document.documentElement);
   document.addEventListener("keydown", (e) => {
     if (e.target.tagName === "SELECT") return;
     if (e.key === " ") { e.preventDefault(); player.playing ? pause() : play(); }

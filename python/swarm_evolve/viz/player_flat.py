@@ -37,13 +37,13 @@ SCRIPT = r"""
     for (const x of niceTicks(v.xRange[0], v.xRange[1], 5)) {
       const px = v.top(x, 0)[0];
       line([px, top[1]], [px, top[1] + top[3]], C.grid, 1);
-      text(String(x), px + 2, top[1] + top[3] - D.fontPx - 2, C.muted, 0.8);
+      text(String(x), px + 2, top[1] + top[3] - fontPx - 2, C.muted, 0.8);
     }
     for (const y of niceTicks(v.yRange[0], v.yRange[1], 5)) {
       const py = v.top(0, y)[1];
       line([top[0], py], [top[0] + top[2], py], C.grid, 1);
       // The bottom row is left to the x labels.
-      if (py < top[1] + top[3] - 2 * D.fontPx) text(String(y), top[0] + 2, py + 1, C.muted, 0.8);
+      if (py < top[1] + top[3] - 2 * fontPx) text(String(y), top[0] + 2, py + 1, C.muted, 0.8);
     }
     D.teams.forEach((team, k) => {
       const c = v.top(team.base[0], team.base[1]), rb = Math.max(3, team.radius * v.scale);
@@ -71,7 +71,7 @@ SCRIPT = r"""
       if (z <= ext.z[0]) continue;
       const pz = v.side(0, z)[1];
       line([side[0], pz], [side[0] + side[2], pz], C.grid, 1);
-      text(String(z), side[0] + 2, pz - D.fontPx * 0.8 - 1, C.muted, 0.8);
+      text(String(z), side[0] + 2, pz - fontPx * 0.8 - 1, C.muted, 0.8);
     }
     const ground = v.side(0, 0)[1];
     line([side[0], ground], [side[0] + side[2], ground], C.ground, 2);
@@ -110,20 +110,34 @@ SCRIPT = r"""
     return lines;
   }
 
+  // A team's entry in the header, as Scene.team_label (scene.py) writes it for the GIF.
+  function teamLabel(f, k) {
+    let alive = 0, total = 0;
+    for (let i = 0; i < nAgents; i++) if (D.team[i] === k) { total++; if (aliveAt(f, i)) alive++; }
+    const kills = TALLY[2 * (f * nTeams + k)], hits = TALLY[2 * (f * nTeams + k) + 1];
+    let label = `${D.teams[k].name} ${alive}/${total}`;
+    if (SCORE) {
+      const last = f === nFrames - 1, value = last ? D.finalScore[k] : SCORE[f * nTeams + k];
+      label += `  ${last ? "final score" : "score"} ${value.toFixed(3)}`;
+    }
+    return `${label}  (${kills} kills, ${hits} base hits)`;
+  }
+
+  // The mission and clock on the first line, then each team's entry, two to a line; returns the lines' text.
   function drawHeader(f) {
-    const h = L.header, y = h[1] + (h[3] - D.fontPx) / 2;
-    let x = h[0];
-    x += text(`${D.mission}   t = ${T[f].toFixed(decimals)} s   frame ${f + 1}/${nFrames}   `, x, y, C.text, 1);
-    D.teams.forEach((team, k) => {
-      let alive = 0, total = 0;
-      for (let i = 0; i < nAgents; i++) if (D.team[i] === k) { total++; if (aliveAt(f, i)) alive++; }
-      const kills = TALLY[2 * (f * nTeams + k)], hits = TALLY[2 * (f * nTeams + k) + 1];
-      x += text(`${team.name} ${alive}/${total} (${kills} kills, ${hits} base)   `, x, y, team.colour, 1);
+    const h = L.header, final = f === nFrames - 1 ? "   final result" : "";
+    const first = `${D.mission}   t = ${T[f].toFixed(decimals)} s   frame ${f + 1}/${nFrames}${final}`;
+    text(first, h[0], h[1] + 0.4 * fontPx, C.text, 1);
+    const labels = D.teams.map((team, k) => {
+      const line = Math.floor(k / D.teamsPerHeaderLine), column = k % D.teamsPerHeaderLine, label = teamLabel(f, k);
+      text(label, h[0] + column * h[2] / D.teamsPerHeaderLine, h[1] + (0.4 + 1.4 * (line + 1)) * fontPx, team.colour, 1);
+      return label;
     });
+    return [first, ...labels];
   }
 
   function drawLegend() {
-    const g = L.legend, px = D.fontPx, barW = Math.max(8, px * 0.8), barH = Math.floor(g[3] * 0.42);
+    const g = L.legend, px = fontPx, barW = Math.max(8, px * 0.8), barH = Math.floor(g[3] * 0.42);
     const barY = g[1] + 1.6 * px;
     text("altitude (m)", g[0], g[1], C.text, 0.8);
     for (let row = 0; row < barH; row++) {

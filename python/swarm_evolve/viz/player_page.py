@@ -21,9 +21,11 @@ HTML = r"""<!doctype html>
 <meta charset="utf-8">
 <title>__TITLE__</title>
 <style>
-  body { font: 13px sans-serif; margin: 8px; background: #f4f4f1; color: #191919; }
-  #controls { display: flex; flex-wrap: wrap; gap: 4px 10px; align-items: center; margin-bottom: 6px;
-              width: __WIDTH__px; }
+  html, body { height: 100%; }
+  body { font: 13px sans-serif; margin: 0; padding: 8px; box-sizing: border-box; background: #f4f4f1;
+         color: #191919; overflow: hidden; }
+  body.fixed { overflow: auto; }
+  #controls { display: flex; flex-wrap: wrap; gap: 4px 10px; align-items: center; margin-bottom: 6px; }
   #scrub { flex: 1; min-width: 120px; }
   #play { width: 5em; }
   #zoom { display: inline-block; min-width: 3.5em; text-align: center; }
@@ -31,7 +33,7 @@ HTML = r"""<!doctype html>
 </style>
 </head>
 <body>
-<div id="controls">
+<div id="controls" style="width: __WIDTH__px">
   <button id="play" type="button">Play</button>
   <input id="scrub" type="range" min="0" max="0" value="0" step="1" aria-label="frame">
   <label>speed <select id="speed">
@@ -45,7 +47,7 @@ HTML = r"""<!doctype html>
   <span>zoom <button id="zoomOut" type="button" aria-label="zoom out">&minus;</button><output id="zoom">1x</output><button id="zoomIn" type="button" aria-label="zoom in">+</button></span>
   <label title="keep every live agent in view"><input id="fit" type="checkbox"> fit</label>
 </div>
-<canvas id="canvas" width="__WIDTH__" height="__HEIGHT__"></canvas>
+<canvas id="canvas" width="__WIDTH__" height="__HEIGHT__" style="width: __WIDTH__px; height: __HEIGHT__px"></canvas>
 <output id="state" hidden></output>
 <script type="application/json" id="replay-data">__DATA__</script>
 <script>
@@ -64,10 +66,10 @@ __CONTROLS__
 CORE = r"""
   const D = JSON.parse(document.getElementById("replay-data").textContent);
   const $ = (id) => document.getElementById(id);
-  const ui = { play: $("play"), scrub: $("scrub"), speed: $("speed"), view: $("view"), follow: $("follow"),
+  const ui = { controls: $("controls"), play: $("play"), scrub: $("scrub"), speed: $("speed"), view: $("view"), follow: $("follow"),
                zoomIn: $("zoomIn"), zoomOut: $("zoomOut"), zoom: $("zoom"), fit: $("fit"), state: $("state") };
   const canvas = $("canvas"), ctx = canvas.getContext("2d");
-  const L = D.layout, C = D.colours, ext = D.extents;
+  const C = D.colours, ext = D.extents;
 
   // Tracks are base64 of deflated little-endian binary arrays (the byte order of every browser's
   // TypedArrays); a track with a "row" holds each frame as its difference from the frame before.
@@ -89,6 +91,7 @@ CORE = r"""
   const TR = D.tracks;
   const [POS, YAW, ALIVE, T, TALLY] = await Promise.all([TR.pos, TR.yaw, TR.alive, TR.t, D.tally].map(decode));
   const Q0 = TR.pos.origin, QS = TR.pos.step;
+  const SCORE = D.score ? await decode(D.score) : null;
   const nFrames = T.length, nAgents = D.team.length, nTeams = D.teams.length;
   const posOf = (f, i) => {
     const k = 3 * (f * nAgents + i);
@@ -101,18 +104,52 @@ CORE = r"""
   // Above this many agents the page opens fitted to the live agents rather than to the whole field.
   const FIT_ABOVE = 200;
   const MIN_ZOOM = 0.25, MAX_ZOOM = 4096, MIN_FIT_M = 50, FIT_MARGIN = 1.15;
-  const fitScale = Math.min(L.top[2] / (ext.x[1] - ext.x[0]), L.top[3] / (ext.y[1] - ext.y[0]));
-  const zScale = L.side[3] / (ext.z[1] - ext.z[0]);
   const home = [(ext.x[0] + ext.x[1]) / 2, (ext.y[0] + ext.y[1]) / 2];
-  const radius = Math.max(2, Math.round(D.fontPx * 0.35));
   const decimals = Math.min(3, Math.max(1, Math.ceil(-Math.log10(D.frameDt))));
   const rgb = (c) => `rgb(${c[0]},${c[1]},${c[2]})`;
-  const font = (scale) => `${Math.round(D.fontPx * scale)}px sans-serif`;
+  const font = (scale) => `${Math.round(fontPx * scale)}px sans-serif`;
+
+  // Python's make_layout (scene.py) in JavaScript, as [x, y, w, h] rectangles; a test keeps them equal.
+  const half = (x) => Math.floor(x + 0.5);
+  function makeLayout(width, height) {
+    const fontPx = Math.max(9, half(height / 42)), pad = Math.max(4, half(width / 160));
+    const lines = 1 + Math.ceil(Math.max(nTeams, 1) / D.teamsPerHeaderLine);
+    const headerH = half(fontPx * (0.4 + 1.4 * lines)), legendW = Math.max(56, half(width * 0.11));
+    const bodyH = height - headerH - 3 * pad, topH = half(bodyH * 0.72), panelW = width - legendW - 3 * pad;
+    return { fontPx, header: [pad, 0, width - 2 * pad, headerH], top: [pad, headerH + pad, panelW, topH],
+             side: [pad, headerH + 2 * pad + topH, panelW, bodyH - topH],
+             legend: [2 * pad + panelW, headerH + pad, legendW, bodyH + pad] };
+  }
+
+  // The canvas fills the window below the controls (at least D.minSize), unless the page was written with a
+  // fixed size (D.size). It is drawn at the screen's pixel density, in CSS pixels.
+  let L, fontPx, fitScale, zScale, radius, cssSize;
+  function resize() {
+    let [w, h] = D.size || [0, 0];
+    document.body.classList.toggle("fixed", Boolean(D.size));
+    if (!D.size) {
+      const page = document.documentElement, pad = 8;
+      w = Math.max(D.minSize[0], page.clientWidth - 2 * pad);
+      ui.controls.style.width = `${w}px`;
+      h = Math.max(D.minSize[1], page.clientHeight - canvas.offsetTop - pad);
+    }
+    const ratio = window.devicePixelRatio || 1;
+    canvas.width = Math.round(w * ratio); canvas.height = Math.round(h * ratio);
+    canvas.style.width = `${w}px`; canvas.style.height = `${h}px`;
+    ctx.setTransform(ratio, 0, 0, ratio, 0, 0);
+    cssSize = [w, h];
+    L = makeLayout(w, h);
+    fontPx = L.fontPx;
+    fitScale = Math.min(L.top[2] / (ext.x[1] - ext.x[0]), L.top[3] / (ext.y[1] - ext.y[0]));
+    zScale = L.side[3] / (ext.z[1] - ext.z[0]);
+    radius = Math.max(2, half(fontPx * 0.35));
+  }
+  resize();
   const clampZoom = (z) => Math.min(MAX_ZOOM, Math.max(MIN_ZOOM, z));
 
   const player = { frame: 0, nFrames, drawnAgents: 0, playing: false, follow: -1, zoom: 1, centre: home,
                    fit: nAgents > FIT_ABOVE, view: "2d", azimuth: -60, elevation: 35, ready: false,
-                   seek, play, pause, positionOf: posOf, aliveAt, yawOf };
+                   seek, play, pause, positionOf: posOf, aliveAt, yawOf, makeLayout };
   window.swarmPlayer = player;
   let pan = home.slice();  // the view centre when nothing is followed and fit is off
 

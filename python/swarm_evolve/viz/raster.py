@@ -13,7 +13,7 @@ from PIL import Image, ImageDraw, ImageFont
 
 from swarm_evolve.viz.scene import (
     BACKGROUND, BASE_FLASH, BORDER, COLLISION, GRID, GROUND, KILL, MUTED, PANEL, SHOT_HIT, SHOT_MISS, TEXT, Scene,
-    altitude_colours, fit_view, make_layout, nice_ticks,
+    TEAMS_PER_HEADER_LINE, altitude_colours, fit_view, make_layout, nice_ticks,
 )
 
 
@@ -22,7 +22,7 @@ class FrameRenderer:
 
     def __init__(self, scene: Scene, width: int, height: int):
         self.scene = scene
-        self.layout = make_layout(width, height)
+        self.layout = make_layout(width, height, len(scene.team_names))
         self.view = fit_view(scene, self.layout)
         self.font = ImageFont.load_default(size=self.layout.font_px)
         self.small_px = max(8, round(self.layout.font_px * 0.8))
@@ -46,17 +46,15 @@ class FrameRenderer:
     # -- per frame --------------------------------------------------------------------------------------
 
     def _header(self, draw: ImageDraw.ImageDraw, f: int) -> None:
-        s, box = self.scene, self.layout.header
-        x, y = box.x, box.y + (box.h - self.layout.font_px) / 2
-        text = f"{s.mission}   t = {s.t[f]:.{self.decimals}f} s   frame {f + 1}/{s.n_frames}   "
-        draw.text((x, y), text, fill=TEXT, font=self.font)
-        x += draw.textlength(text, font=self.font)
-        totals = np.bincount(s.team_index, minlength=len(s.team_names))
-        for name, colour, alive, total, (kills, hits) in zip(s.team_names, s.team_colour, s.counts(f), totals,
-                                                              s.tally[f]):
-            label = f"{name} {alive}/{total} ({kills} kills, {hits} base)   "
-            draw.text((x, y), label, fill=tuple(int(c) for c in colour), font=self.font)
-            x += draw.textlength(label, font=self.font)
+        """The mission and clock on the first line; then each team's entry, two to a line (make_layout)."""
+        s, box, px = self.scene, self.layout.header, self.layout.font_px
+        final = "   final result" if f == s.n_frames - 1 else ""
+        draw.text((box.x, box.y + 0.4 * px), f"{s.mission}   t = {s.t[f]:.{self.decimals}f} s   "
+                  f"frame {f + 1}/{s.n_frames}{final}", fill=TEXT, font=self.font)
+        for k, colour in enumerate(s.team_colour):
+            line, column = divmod(k, TEAMS_PER_HEADER_LINE)
+            draw.text((box.x + column * box.w / TEAMS_PER_HEADER_LINE, box.y + (0.4 + 1.4 * (line + 1)) * px),
+                      s.team_label(f, k), fill=tuple(int(c) for c in colour), font=self.font)
 
     def _agents(self, draw: ImageDraw.ImageDraw, f: int) -> None:
         s, lay, view, r = self.scene, self.layout, self.view, self.radius

@@ -30,14 +30,15 @@ def render(
     out_path: str | os.PathLike,
     fps: float | None = None,
     every: int = 1,
-    size: tuple[int, int] | str = DEFAULT_SIZE,
+    size: tuple[int, int] | str | None = None,
     origin: tuple[float, float] | None = None,
 ) -> Path:
     """Draw a replay into out_path (.gif, .mp4, .html, or a Tacview .acmi / .zip.acmi) and return the path.
 
     replay: a replay .npz path, or a replay dict in the file layout. fps: output frames per second; None
     plays in real time (1 / (dt * every)) capped at 50, and a GIF or MP4 at least 15 frames/s. every: draw every k-th recorded step (frame stride),
-    giving ceil(T / every) frames. size: (width, height) in pixels or "WxH". origin: (latitude, longitude)
+    giving ceil(T / every) frames. size: (width, height) in pixels or "WxH"; None: DEFAULT_SIZE for a GIF or
+    MP4, and an HTML player that fills the browser window it is opened in. origin: (latitude, longitude)
     in degrees of the replay's x = y = 0 in a Tacview recording (default: swarm_evolve.viz.tacview.DEFAULT_ORIGIN).
 
     Raises ReplayError for a bad replay, RenderError for a bad request (extension, size, fps, stride) or a
@@ -49,7 +50,8 @@ def render(
     if suffix not in SUPPORTED:
         raise RenderError(f"cannot write '{out}': unsupported extension '{out.suffix}', "
                           f"expected one of {', '.join(SUPPORTED)}")
-    width, height = parse_size(size) if isinstance(size, str) else _check_size(size)
+    if size is not None:
+        size = parse_size(size) if isinstance(size, str) else _check_size(size)
     if isinstance(every, bool) or not isinstance(every, numbers.Integral) or every < 1:
         raise RenderError(f"every (frame stride) must be a whole number >= 1, got {every!r}")
     if fps is not None and not (math.isfinite(fps) and MIN_FPS <= fps <= MAX_FPS):
@@ -75,12 +77,12 @@ def render(
     def draw(partial: Path) -> None:
         if suffix == ".html":
             from swarm_evolve.viz.web import write_html
-            write_html(scene, partial, fps, width, height)
+            write_html(scene, partial, fps, size)
         else:
             # Pillow is needed for raster output only, so HTML output and replay checks work without it.
             from swarm_evolve.viz.raster import FrameRenderer
             from swarm_evolve.viz.video import write_gif, write_mp4
-            renderer = FrameRenderer(scene, width, height)
+            renderer = FrameRenderer(scene, *(size or DEFAULT_SIZE))
             if suffix == ".gif":
                 write_gif(renderer, partial, fps)
             else:

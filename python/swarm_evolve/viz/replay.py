@@ -60,12 +60,15 @@ SCHEMA: dict[str, tuple[str, tuple[str | int, ...]]] = {
     "format_version": ("int", ()),
 }
 
-# Keys a replay may hold (writers since per-group statistics, issue #20), checked when present: each agent's
-# entity group and the groups' names.
+# Keys a replay may hold, checked when present: each agent's entity group and the groups' names (written
+# together, since per-group statistics), and each team's running score by the mission's metric, had the
+# episode ended at that step (its last row is the episode's result).
 OPTIONAL: dict[str, tuple[str, tuple[str | int, ...]]] = {
     "group": ("str", ("N",)),
     "group_names": ("str", ("G",)),
+    "score": ("float", ("T", "M")),
 }
+_TOGETHER = (("group", "group_names"),)  # read only when all of them are there
 
 # Index keys and the half-open range [low, count of dimension) their values must lie in.
 _INDEX_RANGES = {
@@ -107,10 +110,16 @@ def load_replay(path: str | Path) -> dict[str, Any]:
         if size > MAX_BYTES:
             raise ReplayError(f"{path}: its arrays declare {size / 2**30:.1f} GiB; expected at most "
                               f"{MAX_BYTES / 2**30:.1f} GiB (half this machine's memory)")
-        data = npz.read(path, [*SCHEMA, *(key for key in OPTIONAL if key in declared)])
+        data = npz.read(path, [*SCHEMA, *_present_optional(declared)])
     except npz.NpzError as error:
         raise ReplayError(f"{path}: not a readable replay (.npz archive): {error}") from None
     return validate_replay(data, source=str(path))
+
+
+def _present_optional(keys) -> list[str]:
+    """The optional keys of `keys` to read: each one there, except a member of a _TOGETHER set without the rest."""
+    partial = {key for keys_ in _TOGETHER if not all(k in keys for k in keys_) for key in keys_}
+    return [key for key in OPTIONAL if key in keys and key not in partial]
 
 
 class _Declared:
@@ -136,10 +145,12 @@ def validate_replay(data: Mapping[str, Any], source: str = "<replay>") -> dict[s
         array = _check_dtype(np.asarray(data[key]), key, dtype_class, source)
         _check_shape(array, key, shape, dims, source)
         out[key] = _SCALARS[key](array.item()) if key in _SCALARS else array
-    if all(key in data for key in OPTIONAL):
-        for key, (dtype_class, shape) in OPTIONAL.items():
-            out[key] = _check_dtype(np.asarray(data[key]), key, dtype_class, source)
-            _check_shape(out[key], key, shape, dims, source)
+    _check_sizes(dims, source)
+    for key in _present_optional(data):
+        dtype_class, shape = OPTIONAL[key]
+        out[key] = _check_dtype(np.asarray(data[key]), key, dtype_class, source)
+        _check_shape(out[key], key, shape, dims, source)
+    if "group" in out:
         unknown = sorted(set(out["group"].tolist()) - set(out["group_names"].tolist()))
         if unknown:
             raise ReplayError(f"{source}: key 'group' names group(s) {unknown} that are not in 'group_names'")
@@ -183,17 +194,20 @@ def _check_shape(array, key, shape, dims, source) -> None:
         raise ReplayError(f"{source}: key '{key}' has shape {array.shape}, expected ({names}){where}")
 
 
-def _check_values(out: dict[str, Any], dims: dict[str, int], source: str) -> None:
-    if dims["T"] < 1:
+def _check_sizes(dims: dict[str, tuple[int, str]], source: str) -> None:
+    if dims["T"][0] < 1:
         raise ReplayError(f"{source}: key 't' is empty, expected at least one time step (T >= 1)")
-    if dims["N"] < 1 or dims["M"] < 1:
+    if dims["N"][0] < 1 or dims["M"][0] < 1:
         raise ReplayError(f"{source}: keys 'team' and 'team_names' must name at least one agent and one team")
+
+
+def _check_values(out: dict[str, Any], dims: dict[str, int], source: str) -> None:
     if out["format_version"] != FORMAT_VERSION:
         raise ReplayError(f"{source}: key 'format_version' is {out['format_version']}, "
                           f"expected {FORMAT_VERSION} (the only version this reader knows)")
     if not (np.isfinite(out["dt"]) and out["dt"] > 0):
         raise ReplayError(f"{source}: key 'dt' is {out['dt']}, expected a positive number of seconds")
-    for key in _FINITE:
+    for key in (*_FINITE, *(["score"] if "score" in out else [])):
         values = out[key]
         if key in _PER_AGENT_STEP:  # a removed agent is not drawn, so its state may be anything
             values = values[out["alive"]]

@@ -146,7 +146,11 @@ class Scene:
     collisions: Marks
     base_hits: BaseHits
     frame_dt: float  # replay seconds between output frames
-    tally: np.ndarray  # (F,M,2) per team, kills and base hits so far: the running score of the header
+    tally: np.ndarray  # (F,M,2) per team, kills and base hits so far
+    # (F,M) each team's score by the mission's metric had the episode ended at the frame, and (M,) the score
+    # at the replay's last step, the one swarm-run prints; None for replays recorded without `score`.
+    score: np.ndarray | None = None
+    final_score: np.ndarray | None = None
     # (M,) each team's entity group names, from replays that hold them (`group_names`); the legend lists
     # them under teams with several groups.
     team_groups: tuple[tuple[str, ...], ...] = ()
@@ -158,6 +162,19 @@ class Scene:
     def counts(self, frame: int) -> np.ndarray:
         """(M,) agents alive per team at an output frame."""
         return np.bincount(self.team_index[self.alive[frame]], minlength=len(self.team_names))
+
+    def team_label(self, frame: int, team: int) -> str:
+        """A team's entry in the header: live agents, its running score (the final one on the last frame)
+        and its kills and base hits so far. The HTML player writes the same text (player_flat.py)."""
+        total = int(np.count_nonzero(self.team_index == team))
+        alive = int(np.count_nonzero(self.alive[frame] & (self.team_index == team)))
+        kills, hits = (int(v) for v in self.tally[frame, team])
+        label = f"{self.team_names[team]} {alive}/{total}"
+        if self.score is not None:
+            last = frame == self.n_frames - 1
+            value = self.final_score[team] if last else self.score[frame, team]
+            label += f"  {'final score' if last else 'score'} {value:.3f}"
+        return f"{label}  ({kills} kills, {hits} base hits)"
 
     def kill_lines(self, frame: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(kills, shooter ends (L,3), victim ends (L,3)) of the kill lines shown at an output frame. The
@@ -215,6 +232,7 @@ def build_scene(replay: dict[str, Any], every: int = 1) -> Scene:
     np.add.at(tally, (kill_first, team_index[killer], 0), 1)
     np.add.at(tally, (base_first, team_index[replay["base_hit_agent"]], 1), 1)
     tally = np.cumsum(tally, axis=0)[:-1]
+    score = replay.get("score")
     return Scene(
         mission=replay["mission"],
         rows=rows,
@@ -255,17 +273,26 @@ def build_scene(replay: dict[str, Any], every: int = 1) -> Scene:
         ),
         frame_dt=frame_dt,
         tally=tally,
+        score=None if score is None else score[rows],
+        final_score=None if score is None else score[-1],
         team_groups=_team_groups(replay, names),
     )
 
 
-def make_layout(width: int, height: int) -> Layout:
-    font_px = max(9, round(height / 42))
-    pad = max(4, round(width / 160))
-    header_h = round(font_px * 1.8)
-    legend_w = max(56, round(width * 0.11))
+TEAMS_PER_HEADER_LINE = 2
+
+
+def make_layout(width: int, height: int, n_teams: int = 2) -> Layout:
+    """The frame's rectangles. The header has a line for the mission and clock, then a line per two teams
+    (each team's count, score, kills and base hits). The HTML player lays out its window with the same rule
+    (makeLayout in player_page.py; a test keeps the two equal)."""
+    font_px = max(9, _half_up(height / 42))
+    pad = max(4, _half_up(width / 160))
+    header_lines = 1 + -(-max(n_teams, 1) // TEAMS_PER_HEADER_LINE)
+    header_h = _half_up(font_px * (0.4 + 1.4 * header_lines))
+    legend_w = max(56, _half_up(width * 0.11))
     body_h = height - header_h - 3 * pad
-    top_h = round(body_h * 0.72)
+    top_h = _half_up(body_h * 0.72)
     panel_w = width - legend_w - 3 * pad
     return Layout(
         width=width,
@@ -327,6 +354,11 @@ def _nearest_rows(t: np.ndarray, event_t: np.ndarray) -> np.ndarray:
     right = np.clip(np.searchsorted(t, event_t), 0, len(t) - 1)
     left = np.clip(right - 1, 0, len(t) - 1)
     return np.where(np.abs(t[left] - event_t) <= np.abs(t[right] - event_t), left, right)
+
+
+def _half_up(x: float) -> int:
+    """Rounds halves up, as JavaScript's Math.round does, so the player's layout is this one to the pixel."""
+    return math.floor(x + 0.5)
 
 
 def _persist_frames(seconds: float, frame_dt: float) -> int:

@@ -66,6 +66,13 @@ def make_synthetic_replay(T: int = 50, N: int = 6, seed: int = 0) -> dict[str, A
     shot_hit = np.tile([False, True], len(kill_rows))
 
     team_names = np.array(["blue", "red"])
+    # The running score of the packaged metric's form: 10 points per kill, less 1e-5 per metre that each
+    # team's live agents are from the other team's base.
+    base = np.array([[-450.0, 0.0, 0.0], [450.0, 0.0, 0.0]])
+    distance = np.linalg.norm(pos - base[np.where(is_blue, 1, 0)][None], axis=2) * alive
+    kills_so_far = (t[:, None] >= (t[kill_rows] if kill_rows else np.zeros(0))[None]).sum(axis=1)
+    score = np.column_stack([10.0 * kills_so_far - 1e-5 * distance[:, is_blue].sum(axis=1),
+                             -1e-5 * distance[:, ~is_blue].sum(axis=1)])
     return {
         "t": t,
         "pos": pos,
@@ -76,7 +83,7 @@ def make_synthetic_replay(T: int = 50, N: int = 6, seed: int = 0) -> dict[str, A
         "kind": np.where(is_blue, "simple_aircraft", "simple_quadrotor"),
         "team_names": team_names,
         "team_colour": np.array([[40, 90, 220], [220, 50, 40]], dtype=np.uint8),
-        "team_base": np.array([[-450.0, 0.0, 0.0], [450.0, 0.0, 0.0]]),
+        "team_base": base,
         "team_base_radius": np.array([25.0, 25.0]),
         "shot_t": t[shot_rows] if shot_rows else np.zeros(0),
         "shot_shooter": shot_shooter.astype(np.int32),
@@ -95,4 +102,5 @@ def make_synthetic_replay(T: int = 50, N: int = 6, seed: int = 0) -> dict[str, A
         "mission": np.array("synthetic"),
         "dt": np.array(dt),
         "format_version": np.array(FORMAT_VERSION, dtype=np.int32),
+        "score": score,
     }

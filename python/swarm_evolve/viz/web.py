@@ -17,7 +17,8 @@ import numpy as np
 
 from swarm_evolve.viz import scene as style
 from swarm_evolve.viz.player_page import page_template
-from swarm_evolve.viz.scene import COLORMAP, Rect, Scene, make_layout
+from swarm_evolve.viz.render import DEFAULT_SIZE, MIN_SIZE
+from swarm_evolve.viz.scene import COLORMAP, TEAMS_PER_HEADER_LINE, Scene
 
 # Positions are uint16 steps across the replay's extents on each axis: 3 cm on a 2 km field, 1.5 m on a
 # 100 km one, finer than a pixel of the whole-field view. Headings are int16 ten-thousandths of a radian.
@@ -25,24 +26,26 @@ POSITION_LEVELS = 65535
 YAW_UNITS_PER_RAD = 10000
 
 
-def html_page(scene: Scene, fps: float, width: int, height: int) -> str:
-    data = json.dumps(player_data(scene, fps, width, height), separators=(",", ":"))
+def html_page(scene: Scene, fps: float, size: tuple[int, int] | None) -> str:
+    """The page; `size` (width, height) fixes the canvas, None lets it fill the browser window."""
+    data = json.dumps(player_data(scene, fps, size), separators=(",", ":"))
     # Inside <script> only "</script" (and "<!--") could end the data early; "<" occurs in JSON only within
     # strings (mission or team names), where \u003c is the same character. Base64 has no "<".
     data = data.replace("<", "\\u003c")
+    width, height = size or DEFAULT_SIZE  # a window-filling page starts at the default size until it runs
     return (page_template().replace("__TITLE__", html.escape(f"swarm replay: {scene.mission}"))
             .replace("__WIDTH__", str(width))
             .replace("__HEIGHT__", str(height))
             .replace("__DATA__", data))
 
 
-def write_html(scene: Scene, path: Path, fps: float, width: int, height: int) -> None:
-    path.write_text(html_page(scene, fps, width, height), encoding="utf-8")
+def write_html(scene: Scene, path: Path, fps: float, size: tuple[int, int] | None) -> None:
+    path.write_text(html_page(scene, fps, size), encoding="utf-8")
 
 
-def player_data(scene: Scene, fps: float, width: int, height: int) -> dict:
-    """The JSON the player reads; `tracks` holds the binary arrays (layout in docs/replay.md)."""
-    layout = make_layout(width, height)
+def player_data(scene: Scene, fps: float, size: tuple[int, int] | None) -> dict:
+    """The JSON the player reads; `tracks` holds the binary arrays (layout in docs/replay.md). The page
+    lays itself out (scene.make_layout's rule) at `size`, or at the window's size when it is None."""
 
     def dm(points: np.ndarray) -> np.ndarray:  # event positions: integer decimetres, few enough for JSON
         return np.round(np.asarray(points, dtype=float).reshape(-1, 3) * 10).astype(np.int64)
@@ -55,8 +58,9 @@ def player_data(scene: Scene, fps: float, width: int, height: int) -> dict:
         "mission": scene.mission,
         "fps": fps,
         "frameDt": scene.frame_dt,
-        "fontPx": layout.font_px,
-        "layout": {name: _rect(getattr(layout, name)) for name in ("header", "top", "side", "legend")},
+        "size": list(size) if size else None,
+        "minSize": list(MIN_SIZE),
+        "teamsPerHeaderLine": TEAMS_PER_HEADER_LINE,
         "extents": {"x": scene.x_range, "y": scene.y_range, "z": scene.z_range},
         "colormap": COLORMAP,
         "colours": {
@@ -75,6 +79,9 @@ def player_data(scene: Scene, fps: float, width: int, height: int) -> dict:
         "kind": scene.kind,
         "tracks": tracks(scene),
         "tally": _tracks_entry(scene.tally.astype("<i4")),  # (F,M,2): each team's kills and base hits so far
+        # (F,M) each team's running score and (M,) the final one, for replays that record the score
+        "score": None if scene.score is None else _tracks_entry(scene.score.astype("<f8")),
+        "finalScore": None if scene.final_score is None else scene.final_score.tolist(),
         "shots": shots.tolist(),
         # first, last (line), killer, killer's team, victim's team, victim position, killer position (dm)
         "kills": np.column_stack([kills.first, kills.last, kills.killer, kills.killer_team, kills.victim_team,
@@ -117,6 +124,3 @@ def _tracks_entry(array: np.ndarray, by_frame: bool = False) -> dict:
     entry["data"] = base64.b64encode(zlib.compress(np.ascontiguousarray(array).tobytes(), 6)).decode("ascii")
     return entry
 
-
-def _rect(rect: Rect) -> list[float]:
-    return [rect.x, rect.y, rect.w, rect.h]
