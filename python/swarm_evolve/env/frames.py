@@ -21,7 +21,7 @@ class FrameRecorder:
         self._events: list = []
 
     def reset(self, episode) -> None:
-        self._columns = {"t": [], "pos": [], "vel": [], "att": [], "alive": []}
+        self._columns = {"t": [], "pos": [], "vel": [], "att": [], "alive": [], "score": []}
         self._events = []
         self.record(episode, [])
 
@@ -30,6 +30,8 @@ class FrameRecorder:
         columns["t"].append(episode.time)
         for key in ("pos", "vel", "att", "alive"):
             columns[key].append(getattr(episode, key).copy())
+        teams = episode.result().teams  # the metric's score now, as the engine's recorder keeps it
+        columns["score"].append([teams[team.name].score for team in self._mission.teams])
         self._events.extend(events)
 
     def frame(self) -> np.ndarray:

@@ -5,7 +5,8 @@ Pure Python over numpy (Pillow for GIF/MP4, ffmpeg for MP4); it does not need th
 
 from swarm_evolve.viz.errors import RenderError, ReplayError
 from swarm_evolve.viz.render import SUPPORTED, render
-from swarm_evolve.viz.replay import FORMAT_VERSION, load_replay, validate_replay
+from swarm_evolve.replay_format import FORMAT_VERSION
+from swarm_evolve.viz.replay import load_replay, validate_replay
 from swarm_evolve.viz.synthetic import make_synthetic_replay
 
 __all__ = [

@@ -1,7 +1,7 @@
-"""Reading and checking replay files (format_version 1, see docs/replay.md).
+"""Reading and checking replay files (the format of swarm_evolve.replay_format, see docs/replay.md).
 
-The engine writes the replay; this module is the one place that knows its schema, so the renderers can
-trust a loaded replay and every mistake is reported once, with the file, the key and what was expected.
+The engine writes the replay; this module checks a file against the format, so the renderers can trust a
+loaded replay and every mistake is reported once, with the file, the key and what was expected.
 """
 
 from __future__ import annotations
@@ -13,76 +13,14 @@ from typing import Any, Mapping
 import numpy as np
 
 from swarm_evolve import npz
+from swarm_evolve.replay_format import (  # noqa: F401 (FORMAT_VERSION: this module's readers import it from here)
+    COLLISION_KINDS, FILE_DTYPES, FORMAT_VERSION, INDEX_RANGES, OPTIONAL, SCHEMA, TOGETHER,
+)
 from swarm_evolve.viz.errors import ReplayError
 
-FORMAT_VERSION = 1
-
-# dtype class -> (the dtype a loaded replay holds, its name in messages). Floats and integers of other widths
-# are accepted and converted, so a hand-made replay (float32 positions, int64 indices) still loads.
-_DTYPES = {
-    "float": (np.float64, "float64"),
-    "int": (np.int64, "int32"),
-    "bool": (np.bool_, "bool"),
-    "str": (np.str_, "unicode string"),
-    "uint8": (np.uint8, "uint8"),
-}
-
-# key -> (dtype class, shape). A named dimension is bound by the first key that has it (the order below),
-# and every later key must agree with it. Each event family has its own length.
-SCHEMA: dict[str, tuple[str, tuple[str | int, ...]]] = {
-    "t": ("float", ("T",)),
-    "pos": ("float", ("T", "N", 3)),
-    "vel": ("float", ("T", "N", 3)),
-    "att": ("float", ("T", "N", 3)),
-    "alive": ("bool", ("T", "N")),
-    "team": ("str", ("N",)),
-    "kind": ("str", ("N",)),
-    "team_names": ("str", ("M",)),
-    "team_colour": ("uint8", ("M", 3)),
-    "team_base": ("float", ("M", 3)),
-    "team_base_radius": ("float", ("M",)),
-    "shot_t": ("float", ("E_shot",)),
-    "shot_shooter": ("int", ("E_shot",)),
-    "shot_target": ("int", ("E_shot",)),
-    "shot_hit": ("bool", ("E_shot",)),
-    "kill_t": ("float", ("E_kill",)),
-    "kill_killer": ("int", ("E_kill",)),
-    "kill_victim": ("int", ("E_kill",)),
-    "collision_t": ("float", ("E_collision",)),
-    "collision_a": ("int", ("E_collision",)),
-    "collision_b": ("int", ("E_collision",)),
-    "collision_kind": ("str", ("E_collision",)),
-    "base_hit_t": ("float", ("E_base_hit",)),
-    "base_hit_agent": ("int", ("E_base_hit",)),
-    "base_hit_team": ("int", ("E_base_hit",)),
-    "mission": ("str", ()),
-    "dt": ("float", ()),
-    "format_version": ("int", ()),
-}
-
-# Keys a replay may hold, checked when present: each agent's entity group and the groups' names (written
-# together, since per-group statistics), and each team's running score by the mission's metric, had the
-# episode ended at that step (its last row is the episode's result).
-OPTIONAL: dict[str, tuple[str, tuple[str | int, ...]]] = {
-    "group": ("str", ("N",)),
-    "group_names": ("str", ("G",)),
-    "score": ("float", ("T", "M")),
-}
-_TOGETHER = (("group", "group_names"),)  # read only when all of them are there
-
-# Index keys and the half-open range [low, count of dimension) their values must lie in.
-_INDEX_RANGES = {
-    "shot_shooter": (0, "N"),
-    "shot_target": (0, "N"),
-    "kill_killer": (0, "N"),
-    "kill_victim": (0, "N"),
-    "collision_a": (0, "N"),
-    "collision_b": (-1, "N"),  # -1 marks a ground collision
-    "base_hit_agent": (0, "N"),
-    "base_hit_team": (0, "M"),
-}
-
-COLLISION_KINDS = ("ground", "midair")
+# dtype class -> the dtype a loaded replay holds. Floats and integers of other widths than the file's are
+# accepted and converted, so a hand-made replay (float32 positions, int64 indices) still loads.
+_LOADED = {"float": np.float64, "int": np.int64, "bool": np.bool_, "str": np.str_, "uint8": np.uint8}
 _SCALARS = {"mission": str, "dt": float, "format_version": int}
 # Keys that must hold finite numbers: the drawing scales its axes to them (a NaN base failed in nice_ticks).
 _PER_AGENT_STEP = ("pos", "vel", "att")
@@ -117,8 +55,8 @@ def load_replay(path: str | Path) -> dict[str, Any]:
 
 
 def _present_optional(keys) -> list[str]:
-    """The optional keys of `keys` to read: each one there, except a member of a _TOGETHER set without the rest."""
-    partial = {key for keys_ in _TOGETHER if not all(k in keys for k in keys_) for key in keys_}
+    """The optional keys of `keys` to read: each one there, except a member of a TOGETHER set without the rest."""
+    partial = {key for keys_ in TOGETHER if not all(k in keys for k in keys_) for key in keys_}
     return [key for key in OPTIONAL if key in keys and key not in partial]
 
 
@@ -133,7 +71,7 @@ class _Declared:
 def validate_replay(data: Mapping[str, Any], source: str = "<replay>") -> dict[str, Any]:
     """Check a replay mapping against SCHEMA and return a normalized copy.
 
-    Arrays come back with the dtypes of _DTYPES; `mission`, `dt` and `format_version` come back as Python
+    Arrays come back with the dtypes of _LOADED; `mission`, `dt` and `format_version` come back as Python
     scalars. Keys outside the schema are ignored, so newer writers can add data without breaking readers.
     """
     missing = [key for key in SCHEMA if key not in data]
@@ -159,7 +97,7 @@ def validate_replay(data: Mapping[str, Any], source: str = "<replay>") -> dict[s
 
 
 def _check_dtype(array: np.ndarray, key: str, dtype_class: str, source: str) -> np.ndarray:
-    target, name = _DTYPES[dtype_class]
+    target, name = _LOADED[dtype_class], FILE_DTYPES[dtype_class][1]
     kind = array.dtype.kind
     accepted = {
         "float": kind == "f",
@@ -223,7 +161,7 @@ def _check_values(out: dict[str, Any], dims: dict[str, int], source: str) -> Non
     unknown = sorted(set(out["team"].tolist()) - set(names))
     if unknown:
         raise ReplayError(f"{source}: key 'team' names team(s) {unknown} that are not in 'team_names' {names}")
-    for key, (low, dim) in _INDEX_RANGES.items():
+    for key, (low, dim) in INDEX_RANGES.items():
         values = out[key]
         if values.size and (values.min() < low or values.max() >= dims[dim]):
             raise ReplayError(f"{source}: key '{key}' has values in [{values.min()}, {values.max()}], "

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from swarm_evolve.viz.replay import FORMAT_VERSION
+from swarm_evolve.replay_format import FORMAT_VERSION, typed
 
 
 def make_synthetic_replay(T: int = 50, N: int = 6, seed: int = 0) -> dict[str, Any]:
@@ -65,7 +65,7 @@ def make_synthetic_replay(T: int = 50, N: int = 6, seed: int = 0) -> dict[str, A
     shot_target = np.repeat(kill_victim, 2)
     shot_hit = np.tile([False, True], len(kill_rows))
 
-    team_names = np.array(["blue", "red"])
+    team_names = ["blue", "red"]
     # The running score of the packaged metric's form: 10 points per kill, less 1e-5 per metre that each
     # team's live agents are from the other team's base.
     base = np.array([[-450.0, 0.0, 0.0], [450.0, 0.0, 0.0]])
@@ -73,7 +73,7 @@ def make_synthetic_replay(T: int = 50, N: int = 6, seed: int = 0) -> dict[str, A
     kills_so_far = (t[:, None] >= (t[kill_rows] if kill_rows else np.zeros(0))[None]).sum(axis=1)
     score = np.column_stack([10.0 * kills_so_far - 1e-5 * distance[:, is_blue].sum(axis=1),
                              -1e-5 * distance[:, ~is_blue].sum(axis=1)])
-    return {
+    return typed({
         "t": t,
         "pos": pos,
         "vel": vel,
@@ -99,8 +99,8 @@ def make_synthetic_replay(T: int = 50, N: int = 6, seed: int = 0) -> dict[str, A
         "base_hit_t": np.zeros(0),
         "base_hit_agent": np.zeros(0, dtype=np.int32),
         "base_hit_team": np.zeros(0, dtype=np.int32),
-        "mission": np.array("synthetic"),
-        "dt": np.array(dt),
-        "format_version": np.array(FORMAT_VERSION, dtype=np.int32),
+        "mission": "synthetic",
+        "dt": dt,
+        "format_version": FORMAT_VERSION,
         "score": score,
-    }
+    })
