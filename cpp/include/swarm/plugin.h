@@ -81,7 +81,9 @@ class Interaction : public Plugin {
   virtual void apply(const Model& model, Data& data) const = 0;
 };
 
-// Turns the end state into one score per team.
+// Turns a state into one score per team: at the episode's end, and while recording at every recorded step
+// (the running score of a replay; Recorder::capture puts the statistics back afterwards), so a score must
+// depend on the state it is given only.
 class Metric : public Plugin {
  public:
   PluginKind kind() const final { return PluginKind::Metric; }

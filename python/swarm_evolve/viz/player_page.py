@@ -23,8 +23,8 @@ HTML = r"""<!doctype html>
 <style>
   html, body { height: 100%; }
   body { font: 13px sans-serif; margin: 0; padding: 8px; box-sizing: border-box; background: #f4f4f1;
-         color: #191919; overflow: hidden; }
-  body.fixed { overflow: auto; }
+         color: #191919; }
+  body.fills { overflow: hidden; }
   #controls { display: flex; flex-wrap: wrap; gap: 4px 10px; align-items: center; margin-bottom: 6px; }
   #scrub { flex: 1; min-width: 120px; }
   #play { width: 5em; }
@@ -125,14 +125,17 @@ CORE = r"""
   // fixed size (D.size). It is drawn at the screen's pixel density, in CSS pixels.
   let L, fontPx, fitScale, zScale, radius, cssSize;
   function resize() {
-    let [w, h] = D.size || [0, 0];
-    document.body.classList.toggle("fixed", Boolean(D.size));
+    let [w, h] = D.size || [0, 0], fills = false;
     if (!D.size) {
       const page = document.documentElement, pad = 8;
       w = Math.max(D.minSize[0], page.clientWidth - 2 * pad);
       ui.controls.style.width = `${w}px`;
       h = Math.max(D.minSize[1], page.clientHeight - canvas.offsetTop - pad);
+      // No scroll bars while the canvas fits (one would narrow the window it is fitted to); a window
+      // smaller than the smallest canvas scrolls.
+      fills = w === page.clientWidth - 2 * pad && h === page.clientHeight - canvas.offsetTop - pad;
     }
+    document.body.classList.toggle("fills", fills);
     const ratio = window.devicePixelRatio || 1;
     canvas.width = Math.round(w * ratio); canvas.height = Math.round(h * ratio);
     canvas.style.width = `${w}px`; canvas.style.height = `${h}px`;
