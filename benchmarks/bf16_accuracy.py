@@ -12,10 +12,10 @@ those columns: max and 99.9th percentile of |bf16 - fp32|. Scores: the same para
 
 from __future__ import annotations
 
-import argparse
 
 import numpy as np
 
+from swarm_evolve.cli.common import Parser
 from swarm_evolve import policy as policy_files
 from swarm_evolve.mission import load_mission
 from swarm_evolve.sim import Simulator
@@ -39,7 +39,7 @@ def recorded_observations(sim: Simulator, name: str, params, episodes: int, ever
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = Parser(description=__doc__.splitlines()[0])
     parser.add_argument("--mission", default="missions/base_attack.xml")
     parser.add_argument("--episodes", type=int, default=3)
     parser.add_argument("--every", type=int, default=10)

@@ -11,12 +11,12 @@ policy would hand them over; episodes are reset when they end, and resets are ti
 
 from __future__ import annotations
 
-import argparse
 import json
 import time
 
 import numpy as np
 
+from swarm_evolve.cli.common import Parser
 from swarm_evolve.env import ParallelEnv
 from swarm_evolve.sim import Simulator
 
@@ -59,7 +59,7 @@ def env_figures(mission: str, steps: int, repeats: int) -> dict:
 
 
 def main(argv=None) -> None:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser = Parser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--missions", nargs="+", default=list(MISSIONS))
     parser.add_argument("--steps", type=int, default=3000)
     parser.add_argument("--repeats", type=int, default=3)

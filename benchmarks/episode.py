@@ -15,12 +15,12 @@ along y), 20 s long.
 
 from __future__ import annotations
 
-import argparse
 import json
 import time
 
 import numpy as np
 
+from swarm_evolve.cli.common import Parser
 from swarm_evolve import _core
 from swarm_evolve.mission import load_mission
 from swarm_evolve.sim import Simulator
@@ -100,7 +100,7 @@ def scaling_figures(mission: str, overrides: list[str], repeats: int) -> dict:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = Parser(description=__doc__.splitlines()[0])
     parser.add_argument("--mission", default="missions/base_attack.xml")
     parser.add_argument("-O", "--override", action="append", default=[], metavar="KEY.PATH=VALUE",
                         help="mission override, as for swarm-run (repeatable)")

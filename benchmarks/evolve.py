@@ -16,13 +16,13 @@ iteration, which starts the worker processes, is not counted.
 
 from __future__ import annotations
 
-import argparse
 import json
 import resource
 import time
 
 import numpy as np
 
+from swarm_evolve.cli.common import Parser
 from swarm_evolve.evaluate import LocalPool, episode_seeds, noise_seed_sequence, population_distribution, population_jobs
 from swarm_evolve.layout import training_layout
 from swarm_evolve.mission import load_mission
@@ -66,7 +66,7 @@ def peak_rss_mib() -> dict:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = Parser(description=__doc__.splitlines()[0])
     parser.add_argument("--mission", default="missions/base_attack.xml")
     parser.add_argument("--population", type=int, default=300)
     parser.add_argument("--iterations", type=int, default=3)

@@ -21,12 +21,12 @@ Fig. 4 layout), with a second table of each run's final mean on --final-episodes
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import yaml
 
 from learning import final_test, run_study, train, untrained, wide_evaluation, write_results
+from swarm_evolve.cli.common import Parser
 
 BASE_MISSION = Path(__file__).resolve().parents[1] / "missions" / "base_attack_small.yaml"
 # The autopilot's proportional gains, searched within [1/4, 4] of their defaults.
@@ -78,7 +78,7 @@ def arms(mission: Path) -> dict[str, dict]:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = Parser(description=__doc__.splitlines()[0])
     parser.add_argument("--population", type=int, default=100)
     parser.add_argument("--iterations", type=int, default=100)
     parser.add_argument("--seeds", type=int, default=3)

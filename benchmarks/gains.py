@@ -9,9 +9,9 @@ mission's values in turn; the engine rebuilds that plugin at every call.
 
 from __future__ import annotations
 
-import argparse
 import time
 
+from swarm_evolve.cli.common import Parser
 from swarm_evolve import _core, registry
 from swarm_evolve.sim import Simulator
 
@@ -19,7 +19,7 @@ from bench_cli import run
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = Parser(description=__doc__.splitlines()[0])
     parser.add_argument("--mission", default="missions/base_attack.xml")
     parser.add_argument("--repeats", type=int, default=2000)
     args = parser.parse_args()

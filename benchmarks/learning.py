@@ -21,7 +21,6 @@ worth 50) cannot rank the arms.
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 from dataclasses import dataclass
@@ -30,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 from swarm_evolve import policy as policy_files
-from swarm_evolve.cli.common import guarded, stop_on_sigterm
+from swarm_evolve.cli.common import Parser, guarded
 from swarm_evolve.evaluate import EpisodeJob, ExplicitMember, LocalPool, test_seeds
 from swarm_evolve.layout import policy_layout
 from swarm_evolve.layout.files import load_member
@@ -240,7 +239,7 @@ def plot(runs: dict[str, list[list[dict]]], out: Path, title: str) -> Path:
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = Parser(description=__doc__.splitlines()[0])
     parser.add_argument("study", choices=sorted(STUDIES))
     parser.add_argument("--population", type=int, help="N (default: the study's, 300)")
     parser.add_argument("--iterations", type=int, help="iterations per run (default: the study's)")
@@ -299,7 +298,6 @@ def main() -> int:
 def run_study(main) -> None:
     """Runs a study script's main. A study runs for hours: Ctrl-C or SIGTERM stops it cleanly (the pool shut
     down, "interrupted", exit 130) and the same command continues it."""
-    stop_on_sigterm()
     sys.exit(guarded(main))
 
 

@@ -10,10 +10,10 @@ the best of the repeats is kept. The disturbances are at their SPEC defaults (gu
 
 from __future__ import annotations
 
-import argparse
 import json
 from pathlib import Path
 
+from swarm_evolve.cli.common import Parser
 from swarm_evolve.mission import load_mission
 from swarm_evolve.sim import Simulator
 
@@ -54,7 +54,7 @@ def measure(motion: str, controller: str, mission: str, speed: float, agents: in
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = Parser(description=__doc__.splitlines()[0])
     parser.add_argument("--agents", type=int, default=1000)
     parser.add_argument("--duration", type=float, default=30.0, help="episode length, s (dt 0.1)")
     parser.add_argument("--repeats", type=int, default=3)

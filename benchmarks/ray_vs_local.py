@@ -15,12 +15,12 @@ The first iteration, which starts the workers and compiles the mission, is not c
 
 from __future__ import annotations
 
-import argparse
 import json
 import time
 
 import numpy as np
 
+from swarm_evolve.cli.common import Parser
 from swarm_evolve.evaluate import LocalPool, episode_seeds, noise_seed_sequence, population_distribution, population_jobs
 from swarm_evolve.evaluate.ray_pool import RayPool, import_ray
 from swarm_evolve.layout import policy_layout
@@ -70,7 +70,7 @@ def measure(pools: dict, work) -> tuple[dict, dict]:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = Parser(description=__doc__.splitlines()[0])
     parser.add_argument("--mission", default="missions/base_attack.xml")
     parser.add_argument("--population", type=int, default=300)
     parser.add_argument("--workers", type=int, default=2)

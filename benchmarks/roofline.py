@@ -20,12 +20,12 @@ Every figure is the best of --repeats, since the machine is shared.
 
 from __future__ import annotations
 
-import argparse
 import json
 import time
 
 import numpy as np
 
+from swarm_evolve.cli.common import Parser
 from swarm_evolve import _core
 from swarm_evolve.mission import load_mission
 from swarm_evolve.sim import Simulator
@@ -129,7 +129,7 @@ def print_roofline(r: dict) -> None:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = Parser(description=__doc__.splitlines()[0])
     parser.add_argument("--mission", default="missions/base_attack.xml")
     parser.add_argument("-O", "--override", action="append", default=[], metavar="KEY.PATH=VALUE",
                         help="mission override, as for swarm-run (repeatable)")

@@ -8,11 +8,11 @@ Held-out: seeds from run seed 20170's test stream, which no training run of this
 
 from __future__ import annotations
 
-import argparse
 import json
 
 import numpy as np
 
+from swarm_evolve.cli.common import Parser
 from swarm_evolve import policy as policy_files
 from swarm_evolve.evaluate import test_seeds
 from swarm_evolve.evaluate.context import ROLLOUT_BATCH
@@ -23,7 +23,7 @@ from learning import bootstrap_ci
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = Parser(description=__doc__.splitlines()[0])
     parser.add_argument("--policy", action="append", help="a policy file (repeat to compare several; default "
                                                            "policies/base_attack.npz)")
     parser.add_argument("--mission", default="missions/base_attack.xml")

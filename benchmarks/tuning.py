@@ -9,12 +9,12 @@ prints it.
 
 from __future__ import annotations
 
-import argparse
 import itertools
 from pathlib import Path
 
 import numpy as np
 from learning import final_test, run_study, train
+from swarm_evolve.cli.common import Parser
 
 MISSION = "missions/base_attack_small.xml"
 # Values about a factor 2-3 apart around each default: wide enough to see a slope at a small budget.
@@ -33,7 +33,7 @@ def cells(algo: str):
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = Parser(description=__doc__.splitlines()[0])
     parser.add_argument("--population", type=int, default=20)
     parser.add_argument("--iterations", type=int, default=10)
     parser.add_argument("--seeds", type=int, default=1)

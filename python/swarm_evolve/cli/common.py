@@ -1,12 +1,42 @@
-"""What every CLI shares: user errors become one line on stderr and exit code 2, never a traceback."""
+"""What every CLI shares: one parser class, and user errors become one line on stderr and exit code 2,
+never a traceback; Ctrl-C and SIGTERM end any command with "interrupted"."""
 
 from __future__ import annotations
 
+import argparse
 import os
 import sys
 from collections.abc import Callable
+from typing import TypeVar
 
 USAGE_ERROR = 2
+INTERRUPTED = 130  # 128 + SIGINT, what a shell reports for a command ended by Ctrl-C
+T = TypeVar("T")
+
+
+class HelpFormatter(argparse.RawDescriptionHelpFormatter):
+    """Keeps the description and epilog as written, and ends an option's help with its default unless the
+    help already names one (`default ...`) or there is none to name (None, False, an empty list)."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        default = action.default
+        if ("default" in text or default in (None, False, argparse.SUPPRESS) or default == []
+                or not action.option_strings or action.required):
+            return text
+        return f"{text} (default %(default)s)"
+
+
+class Parser(argparse.ArgumentParser):
+    """Every command's parser (the benchmarks' scripts too). It refuses abbreviated flags: argparse's
+    default would read `--episodes 3` as `--episodes-per-sample 3`, so a mistyped flag silently changes a
+    setting instead of failing. Subcommands' parsers are made of this class too (argparse builds them with
+    the class of their parent)."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("allow_abbrev", False)
+        kwargs.setdefault("formatter_class", HelpFormatter)
+        super().__init__(*args, **kwargs)
 
 
 def add_version(parser) -> None:
@@ -23,13 +53,24 @@ def add_version(parser) -> None:
 DISTRIBUTION = "swarm-evolve"  # the name pip knows; the import name is `swarm_evolve` (README: Installing)
 
 
+def default_workers() -> int:
+    """Every command's --workers default: the cores this process may run on."""
+    from swarm_evolve.train.config import machine_cores
+
+    return machine_cores()
+
+
+def workers_help() -> str:
+    return f"worker processes, or Ray actors (default: this machine's cores, {default_workers()} here)"
+
+
 class UserError(Exception):
     """A problem with the command's input that the user can fix."""
 
 
 def stop_on_sigterm() -> None:
-    """SIGTERM (a scheduler's pre-emption, `kill`) ends a run like Ctrl-C: the pool's `with` block shuts the
-    workers down and frees the shared memory, instead of the process vanishing and leaving both to the
+    """SIGTERM (a scheduler's pre-emption, `kill`) ends a command like Ctrl-C: a pool's `with` block stops
+    the workers and frees the shared memory, instead of the process vanishing and leaving both to the
     resource tracker; guarded() then says "interrupted"."""
     import signal
 
@@ -39,17 +80,56 @@ def stop_on_sigterm() -> None:
     signal.signal(signal.SIGTERM, interrupt)
 
 
-def guarded(body: Callable[[], int]) -> int:
+_engine_threads: list = []  # engine calls an interrupt left running (interruptible())
+
+
+def interruptible(work: Callable[[], T]) -> T:
+    """`work()`, run in a thread so that Ctrl-C or SIGTERM ends the command at once. The engine releases the
+    GIL for a whole episode but never looks at signals, so on the main thread a signal would wait for the
+    episode's end (seconds, or minutes for a long mission). For work that owns no process or shared memory:
+    after an interrupt guarded() ends the process without finalizing the interpreter under the thread."""
+    import threading
+
+    outcome: dict = {}
+
+    def target() -> None:
+        try:
+            outcome["value"] = work()
+        except BaseException as error:  # handed to the main thread, which raises it
+            outcome["error"] = error
+
+    thread = threading.Thread(target=target, name="engine", daemon=True)
+    thread.start()
+    try:
+        while thread.is_alive():
+            thread.join(0.05)
+    except KeyboardInterrupt:
+        _engine_threads.append(thread)
+        raise
+    if "error" in outcome:
+        raise outcome["error"]
+    return outcome["value"]
+
+
+def guarded(body: Callable[[], int], on_interrupt: Callable[[], str] | None = None) -> int:
+    """Runs a command's body: its user errors exit 2 with one line, Ctrl-C or SIGTERM exit 130 with
+    "interrupted" and, when `on_interrupt` gives one, a line saying how to go on."""
     from swarm_evolve.errors import MissionError
 
+    stop_on_sigterm()
     try:
         return body()
     except (MissionError, UserError) as error:
         print(f"error: {error}", file=sys.stderr)
         return USAGE_ERROR
     except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        return 130
+        hint = on_interrupt() if on_interrupt else ""
+        print(f"interrupted{'; ' + hint if hint else ''}", file=sys.stderr)
+        if any(thread.is_alive() for thread in _engine_threads):
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(INTERRUPTED)
+        return INTERRUPTED
     except BrokenPipeError:
         # The reader (e.g. `| head`) went away; say nothing more and exit quietly.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())

@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-import argparse
 import sys
 
-from swarm_evolve.cli.common import UserError, add_version, guarded, stop_on_sigterm
+from swarm_evolve.cli.common import Parser, UserError, add_version, guarded
 
 _KEYS = ("algo", "iterations", "population", "sigma", "lr", "workers", "out", "seed", "episodes_per_sample",
          "test_every", "test_episodes", "policy", "team", "init", "backend", "address", "deadline")
@@ -15,6 +14,23 @@ def _defaults(key: str) -> str:
     from swarm_evolve.optim import OPTIMIZERS
 
     return ", ".join(f"{name} {cls.DEFAULTS[key]:g}" for name, cls in OPTIMIZERS.items())
+
+
+def _default(key: str) -> str:
+    """A training setting's default as --help shows it: TrainConfig's, the one source of it."""
+    import dataclasses
+
+    from swarm_evolve.train import TrainConfig
+
+    field = next(f for f in dataclasses.fields(TrainConfig) if f.name == key)
+    return f"default {field.default}"
+
+
+def resumable_flags() -> str:
+    """The settings `--resume` may change, as flags: the same list as the error that refuses the others."""
+    from swarm_evolve.train import TrainConfig
+
+    return ", ".join(f"--{key.replace('_', '-')}" for key in TrainConfig.RESUMABLE if key not in ("out", "mission"))
 
 
 def _algorithm_options() -> str:
@@ -33,40 +49,51 @@ def _algorithm_options() -> str:
     return "\n".join(lines)
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser() -> Parser:
+    from swarm_evolve.cli.common import workers_help
+
     # One usage for both spellings: `swarm-evolve train MISSION` and the default `swarm-evolve MISSION`.
     prog = "swarm-evolve [train]"
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog=prog, description="Train a mission's policy (plot curves with: swarm-evolve plot RUN... --out F)",
-        epilog=_algorithm_options(), formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("mission", nargs="?", help="mission file (.xml or .yaml), or a packaged mission's name")
-    parser.add_argument("--config", help="YAML file with the same keys as these options (options override it)")
-    parser.add_argument("--algo", choices=["es", "cem", "gass", "sep_cma"], help="optimizer (default es)")
-    parser.add_argument("--iterations", type=int, help="total iterations, also when resuming (default 100)")
-    parser.add_argument("--population", type=int, help="samples per iteration N (default 300)")
+        epilog=_algorithm_options())
+    parser.add_argument("mission", nargs="?", help="mission file (.xml or .yaml), or a packaged mission's name "
+                                                   "(see swarm-run --list-missions)")
+    parser.add_argument("--out", metavar="FOLDER", help="run folder, e.g. runs/NAME (required: here or in --config)")
+    parser.add_argument("--config", help="YAML file with the same keys as these options (options override it; "
+                                         "default: none)")
+    parser.add_argument("--algo", choices=["es", "cem", "gass", "sep_cma"], help=f"optimizer ({_default('algo')})")
+    parser.add_argument("--iterations", type=int, help=f"total iterations, also when resuming "
+                                                       f"({_default('iterations')})")
+    parser.add_argument("--population", type=int, help=f"samples per iteration N ({_default('population')})")
     parser.add_argument("--sigma", type=float,
                         help=f"sampling standard deviation, initial for cem and gass (default: {_defaults('sigma')})")
     parser.add_argument("--lr", type=float, help=f"es: Adam step; cem: smoothing s in (0, 1]; gass: natural-gradient "
                                                  f"step; sep_cma: mean rate (default: {_defaults('lr')})")
-    parser.add_argument("--workers", type=int, help="worker processes, or Ray actors (default: the machine's cores)")
+    parser.add_argument("--workers", type=int, help=workers_help())
     parser.add_argument("--backend", choices=["local", "ray"], help="who runs the episodes: processes of this "
-                                                                    "machine (local, the default) or Ray")
+                                                                    f"machine (local) or Ray ({_default('backend')})")
     parser.add_argument("--address", help="ray: a running cluster, auto or HOST:PORT (default: start a local "
                                            "Ray instance)")
     parser.add_argument("--deadline", type=float, metavar="SECONDS",
                         help="ray: an iteration goes on without the episodes not done after SECONDS "
-                             "(at most half of them; the skipped fraction is logged)")
-    parser.add_argument("--out", help="run folder, e.g. runs/NAME")
-    parser.add_argument("--seed", type=int, help="run seed (default 0)")
-    parser.add_argument("--episodes-per-sample", dest="episodes_per_sample", type=int, help="episodes per sample m")
-    parser.add_argument("--test-every", dest="test_every", type=int, help="test the mean every K iterations (0: never)")
-    parser.add_argument("--test-episodes", dest="test_episodes", type=int, help="episodes per test (default 10)")
-    parser.add_argument("--policy", help="policy block to train (default: the mission's only one; a mission with an "
-                                         "optimize section declares its own member)")
+                             "(at most half of them; the skipped fraction is logged; default 0: wait for all)")
+    parser.add_argument("--seed", type=int, help=f"run seed ({_default('seed')})")
+    parser.add_argument("--episodes-per-sample", dest="episodes_per_sample", type=int,
+                        help=f"episodes per sample m ({_default('episodes_per_sample')})")
+    parser.add_argument("--test-every", dest="test_every", type=int,
+                        help=f"test the mean every K iterations, 0: never ({_default('test_every')})")
+    parser.add_argument("--test-episodes", dest="test_episodes", type=int,
+                        help=f"episodes per test ({_default('test_episodes')})")
+    parser.add_argument("--policy", metavar="BLOCK",
+                        help="name of the policy network to train, not a file (to start from a policy file, use "
+                             "--init); default: the mission's only one; a mission with an optimize section "
+                             "declares its own member")
     parser.add_argument("--team", help="team whose score is the fitness (default: the one running the policy)")
-    parser.add_argument("--init", metavar="POLICY.npz", help="start from this policy file (e.g. a best.npz)")
+    parser.add_argument("--init", metavar="POLICY.npz", help="start from this policy file, e.g. a best.npz "
+                                                             "(default: the network's seeded initial weights)")
     parser.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
-                        help="algorithm option, e.g. --option elite_frac=0.1 (repeatable)")
+                        help="algorithm option, e.g. --option elite_frac=0.1 (repeatable; defaults below)")
     coevolve = parser.add_argument_group("co-evolution", "train both teams' policies at once (paper Sec. IV-B)")
     coevolve.add_argument("--coevolve", action="store_true", default=None,
                           help="each team's policy has its own optimizer; sample i of one team plays sample i "
@@ -79,9 +106,9 @@ def build_parser() -> argparse.ArgumentParser:
     coevolve.add_argument("--pool-sampling", dest="pool_sampling", choices=["uniform", "recent"],
                           help="which snapshot a pool game plays: uniform, or recent-weighted (default uniform)")
     parser.add_argument("--resume", action="store_true",
-                        help="continue the run in --out with its settings; only --iterations, --workers and "
-                             "--test-every may be given to change")
-    parser.add_argument("--quiet", action="store_true", help="no progress bar")
+                        help=f"continue the run in --out with its settings; only {resumable_flags()} may be "
+                             f"given to change")
+    parser.add_argument("--quiet", action="store_true", help="no start-up summary and no progress bar")
     parser.add_argument("--tensorboard", action="store_true",
                         help="also log every metrics column for TensorBoard in OUT/tensorboard "
                              "(needs the tensorboard extra: pip install 'swarm-evolve[tensorboard]')")
@@ -113,11 +140,15 @@ _COEVOLVE_KEYS = ("coevolve", "pool_prob", "pool_every", "pool_size", "pool_samp
 
 
 def _coevolve(config, pool_values: dict, args) -> int:
+    from swarm_evolve.cli.summary import coevolver_summary
     from swarm_evolve.train.coevolve import CoevolveConfig, Coevolver
     from swarm_evolve.train.opponent_pool import PoolConfig
 
     pool = PoolConfig(**{key[len("pool_"):]: value for key, value in pool_values.items()})
-    rows = Coevolver(CoevolveConfig(config, pool), resume=args.resume, progress=not args.quiet).run()
+    coevolver = Coevolver(CoevolveConfig(config, pool), resume=args.resume, progress=not args.quiet)
+    if not args.quiet:
+        print(coevolver_summary(coevolver, args.resume), flush=True)
+    rows = coevolver.run()
     if not any(rows.values()):
         print(f"{config.out} already has {config.iterations} iterations; nothing to do")
         return 0
@@ -127,17 +158,26 @@ def _coevolve(config, pool_values: dict, args) -> int:
     return 0
 
 
+def resume_command(out: str, tensorboard: bool) -> str:
+    """The command that continues an interrupted run: its folder's config.json holds every setting but
+    the logging ones."""
+    import shlex
+
+    return f"swarm-evolve --resume --out {shlex.quote(out)}" + (" --tensorboard" if tensorboard else "")
+
+
 def train_main(argv: list[str]) -> int:
     args = build_parser().parse_args(argv)
+    started: list[str] = []  # the run folder, once the run has written its settings there
 
     def body() -> int:
+        from swarm_evolve.cli.summary import trainer_summary
         from swarm_evolve.evaluate import EvaluatorError
         from swarm_evolve.policy import PolicyError
         from swarm_evolve.train import ConfigError, TrainError, Trainer
         from swarm_evolve.train.config import from_mapping, read_yaml, resume_values
         from swarm_evolve.train.run_folder import RunFolderError
 
-        stop_on_sigterm()
         try:
             values = read_yaml(args.config) if args.config else {}
         except ConfigError as error:
@@ -163,11 +203,14 @@ def train_main(argv: list[str]) -> int:
                 # A co-evolution run's config.json holds its pool settings too; those given now win.
                 coevolve = {**{key: values.pop(key) for key in _COEVOLVE_KEYS if key in values}, **coevolve}
             config = from_mapping(values, args.config or "swarm-evolve")
+            started.append(config.out)
             if coevolve.pop("coevolve", False):
                 return _coevolve(config, coevolve, args)
             if coevolve:
                 raise UserError(f"{', '.join(sorted(coevolve))}: the opponent pool is part of --coevolve")
             trainer = Trainer(config, resume=args.resume, progress=not args.quiet, tensorboard=args.tensorboard)
+            if not args.quiet:
+                print(trainer_summary(trainer, args.resume), flush=True)
             rows = trainer.run()
         except (ConfigError, TrainError, PolicyError, RunFolderError, EvaluatorError) as error:
             raise UserError(str(error)) from None
@@ -178,11 +221,20 @@ def train_main(argv: list[str]) -> int:
             print(f"{config.out} already has {config.iterations} iterations; nothing to do")
         return 0
 
-    return guarded(body)
+    def resume_hint() -> str:
+        from pathlib import Path
+
+        from swarm_evolve.train.run_folder import CONFIG
+
+        if started and (Path(started[0]) / CONFIG).exists():
+            return f"continue with: {resume_command(started[0], args.tensorboard)}"
+        return ""
+
+    return guarded(body, resume_hint)
 
 
-def plot_parser(prog: str = "swarm-evolve plot") -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog=prog, description="Draw learning curves (paper Fig. 4; both teams of "
+def plot_parser(prog: str = "swarm-evolve plot") -> Parser:
+    parser = Parser(prog=prog, description="Draw learning curves (paper Fig. 4; both teams of "
                                      "co-evolution runs, as in Fig. 6).")
     parser.add_argument("runs", nargs="+", help="run folders")
     parser.add_argument("--out", required=True, help="image file, e.g. curves.png")
@@ -227,9 +279,9 @@ def _plot(runs: list[str], out: str, labels: list[str] | None, x: str):
 COMMANDS = {"train": train_main, "plot": plot_main}
 
 
-def command_parser() -> argparse.ArgumentParser:
+def command_parser() -> Parser:
     """The top level: `train` (the default, so `swarm-evolve MISSION ...` trains) and `plot`."""
-    parser = argparse.ArgumentParser(prog="swarm-evolve", description="Train a mission's policy, or plot runs.",
+    parser = Parser(prog="swarm-evolve", description="Train a mission's policy, or plot runs.",
                                      usage="swarm-evolve [train] MISSION [options] | swarm-evolve plot RUN... --out F")
     add_version(parser)
     commands = parser.add_subparsers(dest="command", metavar="{train,plot}")

@@ -4,16 +4,15 @@ the mean score margin."""
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 
-from swarm_evolve.cli.common import UserError, add_version, guarded
+from swarm_evolve.cli.common import Parser, UserError, add_version, default_workers, guarded, workers_help
 from swarm_evolve.cli.run import policy_args
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+def build_parser() -> Parser:
+    parser = Parser(
         prog="swarm-match", description="Play policies against each other (or one against the mission's own "
                                         "opponents) over many held-out seeds.")
     add_version(parser)
@@ -21,7 +20,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--policy", dest="policies", action="append", default=[], metavar="TEAM=POLICY.npz",
                         help="a team's policy file (repeatable); the first team given is the one judged")
     parser.add_argument("--episodes", type=int, default=100, help="episodes, one per seed (default 100)")
-    parser.add_argument("--workers", type=int, default=1, help="worker processes, or Ray actors (default 1)")
+    parser.add_argument("--workers", type=int, help=workers_help())
     parser.add_argument("--backend", choices=["local", "ray"], default="local",
                         help="who plays the episodes: processes of this machine (default) or Ray")
     parser.add_argument("--address", default="", help="ray: a running cluster, auto or HOST:PORT (default: start a "
@@ -62,8 +61,9 @@ def main(argv: list[str] | None = None) -> int:
             if member:
                 raise UserError(f"--policy {member}: a match plays team policies (TEAM=POLICY.npz), not a member "
                                 "file of a whole layout")
-            report = play_match(resolve_mission(args.mission), policies, args.episodes, args.workers, args.seed, args.overrides,
-                                args.backend, args.address)
+            workers = default_workers() if args.workers is None else args.workers
+            report = play_match(resolve_mission(args.mission), policies, args.episodes, workers, args.seed,
+                                args.overrides, args.backend, args.address)
         except (MatchError, PolicyError, EvaluatorError) as error:
             raise UserError(str(error)) from None
         print(json.dumps(report.to_dict()) if args.json else summary(report))

@@ -9,15 +9,15 @@ from __future__ import annotations
 import argparse
 import sys
 
-from swarm_evolve.cli.common import add_version
+from swarm_evolve.cli.common import Parser, add_version, guarded
 from swarm_evolve.viz.errors import RenderError, ReplayError
 from swarm_evolve.viz.render import DEFAULT_SIZE, SUPPORTED, render
 
 PROG = "swarm-replay"
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+def build_parser() -> Parser:
+    parser = Parser(
         prog=PROG,
         description="Draw a swarm replay (.npz) as a GIF, an MP4 (needs ffmpeg) or an HTML player, or write it "
                     "as a Tacview recording (.acmi, or zipped as .zip.acmi).",
@@ -41,16 +41,20 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    try:
-        out = render(args.replay, args.out, fps=args.fps, every=args.every, size=args.size, origin=args.origin)
-    except (ReplayError, RenderError) as exc:
-        print(f"{PROG}: error: {exc}", file=sys.stderr)
-        return 2
-    except OSError as exc:  # e.g. the output folder is not writable
-        print(f"{PROG}: error: cannot write '{args.out}': {exc.strerror or exc}", file=sys.stderr)
-        return 2
-    print(f"{PROG}: wrote {out}")
-    return 0
+
+    def body() -> int:
+        try:
+            out = render(args.replay, args.out, fps=args.fps, every=args.every, size=args.size, origin=args.origin)
+        except (ReplayError, RenderError) as exc:
+            print(f"{PROG}: error: {exc}", file=sys.stderr)
+            return 2
+        except OSError as exc:  # e.g. the output folder is not writable
+            print(f"{PROG}: error: cannot write '{args.out}': {exc.strerror or exc}", file=sys.stderr)
+            return 2
+        print(f"{PROG}: wrote {out}")
+        return 0
+
+    return guarded(body)
 
 
 def _positive(kind):

@@ -2,17 +2,16 @@
 
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import sys
 from pathlib import Path
 
-from swarm_evolve.cli.common import UserError, add_version, guarded
+from swarm_evolve.cli.common import Parser, UserError, add_version, guarded, interruptible
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="swarm-run", description="Run one episode of a mission.")
+def build_parser() -> Parser:
+    parser = Parser(prog="swarm-run", description="Run one episode of a mission.")
     parser.add_argument("mission", nargs="?",
                         help="mission file (.xml or .yaml), or the name of a packaged one (see --list-missions)")
     parser.add_argument("--seed", type=int, default=None, help="episode seed (default: the mission's run.seed)")
@@ -128,7 +127,8 @@ def main(argv: list[str] | None = None) -> int:
                 if clash:
                     raise UserError(f"--policy {clash[0]}=... sets a network the member file {member} holds")
                 policies = {**held, **policies}
-            result = sim.run(seed=args.seed, policies=policies, record=bool(args.record or args.render))
+            result = interruptible(lambda: sim.run(seed=args.seed, policies=policies,
+                                                   record=bool(args.record or args.render)))
         except PolicyError as error:
             raise UserError(str(error)) from None
         if args.record:

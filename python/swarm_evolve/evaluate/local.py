@@ -11,8 +11,12 @@ an iteration.
 from __future__ import annotations
 
 import multiprocessing
+import os
 import secrets
+import signal
+import threading
 from collections.abc import Mapping, Sequence
+from contextlib import contextmanager
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 from multiprocessing import resource_tracker, shared_memory
@@ -46,6 +50,34 @@ def tracked_segment(size: int) -> shared_memory.SharedMemory:
             raise
 
 
+@contextmanager
+def signals_held():
+    """Holds Ctrl-C and SIGTERM back until the block ends, then raises them as they would have been.
+
+    Submitting a task spawns a worker while the pool has fewer than it may; the parent then writes the
+    worker's start-up data (the sides, some 100 KB) into a pipe, a write that blocks until the child, still
+    importing, has read it. An interrupt inside that write cuts the data, and the child prints an
+    UnpicklingError traceback on the user's terminal. The hold lasts as long as the spawning, a fraction of
+    a second per worker. Only the main thread handles signals, so elsewhere this does nothing."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught: list[int] = []
+    previous = {sig: signal.signal(sig, lambda signum, frame: caught.append(signum))
+                for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+    for sig in dict.fromkeys(caught):
+        handler = previous[sig]
+        if callable(handler):
+            handler(sig, None)
+        elif handler == signal.SIG_DFL:
+            os.kill(os.getpid(), sig)  # the default action, now that the spawning is over
+
+
 class LocalPool:
     """Evaluates jobs on `workers` processes. `sides` maps each side's name to its layout.
 
@@ -75,8 +107,12 @@ class LocalPool:
                                                  initargs=(self.sides, self._shm.name, self._runner))
         return self._executor
 
-    def close(self) -> None:
+    def close(self, abandon: bool = False) -> None:
+        """Shuts the workers down and frees the board. `abandon` (a call interrupted by Ctrl-C, SIGTERM or
+        an error) ends them at once instead of letting each finish its chunk, which takes seconds."""
         if self._executor is not None:
+            if abandon:
+                self._terminate_workers()
             self._executor.shutdown(wait=True, cancel_futures=True)
             self._executor = None
         if self._shm is not None:
@@ -88,8 +124,15 @@ class LocalPool:
     def __enter__(self):
         return self
 
-    def __exit__(self, *exc):
-        self.close()
+    def __exit__(self, exc_type, exc, traceback):
+        self.close(abandon=exc_type is not None)
+
+    def _terminate_workers(self) -> None:
+        # SIGTERM ends a worker wherever it is, inside the engine too (workers keep its default action);
+        # the executor then finds them gone and its shutdown returns at once. The executor has no public
+        # way to reach its processes before Python 3.14 (terminate_workers).
+        for process in list((self._executor._processes or {}).values()):
+            process.terminate()
 
     # -- evaluation ----------------------------------------------------------------------------------
     def evaluate(self, jobs: Sequence[EpisodeJob],
@@ -116,7 +159,8 @@ class LocalPool:
         pending = list(range(len(chunks)))
         while pending:
             executor = self._start()
-            futures = {executor.submit(worker.run_chunk, self._version, chunks[c]): c for c in pending}
+            with signals_held():  # the first submissions spawn the workers
+                futures = {executor.submit(worker.run_chunk, self._version, chunks[c]): c for c in pending}
             pending = []
             broken = False
             while futures:
