@@ -93,10 +93,10 @@ def _format_range(p: ParamInfo) -> str:
     return f"[{lo}, {hi}]" if lo or hi else ""
 
 
-def describe() -> str:
-    """A readable table of every plugin and its parameters."""
+def describe(kind: str | None = None) -> str:
+    """A readable table of every plugin and its parameters, or of one kind's plugins."""
     lines = []
-    for kind in KINDS:
+    for kind in KINDS if kind is None else (kind,):
         lines.append(f"{kind}:")
         for plugin in (p for p in plugins() if p.kind == kind):
             pairs = f" (pairs with {', '.join(plugin.pairs_with)})" if plugin.pairs_with else ""

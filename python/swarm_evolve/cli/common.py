@@ -15,14 +15,17 @@ T = TypeVar("T")
 
 
 class HelpFormatter(argparse.RawDescriptionHelpFormatter):
-    """Keeps the description and epilog as written, and ends an option's help with its default unless the
-    help already names one (`default ...`) or there is none to name (None, False, an empty list)."""
+    """Keeps the description and epilog as written, marks a required option so, and ends an option's help
+    with its default unless the help already names one (`default ...`) or there is none to name (None,
+    False, an empty list)."""
 
     def _get_help_string(self, action):
         text = action.help or ""
         default = action.default
+        if action.required and action.option_strings:
+            return f"{text} (required)"
         if ("default" in text or default in (None, False, argparse.SUPPRESS) or default == []
-                or not action.option_strings or action.required):
+                or not action.option_strings):
             return text
         return f"{text} (default %(default)s)"
 
@@ -111,12 +114,21 @@ def interruptible(work: Callable[[], T]) -> T:
     return outcome["value"]
 
 
+def one_line_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """`warnings.showwarning` for the commands: `warning: MESSAGE` on stderr, without Python's source line."""
+    print(f"warning: {message}", file=file or sys.stderr)
+
+
 def guarded(body: Callable[[], int], on_interrupt: Callable[[], str] | None = None) -> int:
     """Runs a command's body: its user errors exit 2 with one line, Ctrl-C or SIGTERM exit 130 with
-    "interrupted" and, when `on_interrupt` gives one, a line saying how to go on."""
+    "interrupted" and, when `on_interrupt` gives one, a line saying how to go on; a Python warning (a policy
+    trained on another mission) is one `warning:` line."""
+    import warnings
+
     from swarm_evolve.errors import MissionError
 
     stop_on_sigterm()
+    warnings.showwarning = one_line_warning
     try:
         return body()
     except (MissionError, UserError) as error:
@@ -134,3 +146,37 @@ def guarded(body: Callable[[], int], on_interrupt: Callable[[], str] | None = No
         # The reader (e.g. `| head`) went away; say nothing more and exit quietly.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
+
+
+def mission_argument(name: str) -> str:
+    """The mission file a command's MISSION names: a path, or a packaged mission's name. A name that is
+    neither is an error suggesting the closest packaged mission, and where to see them all."""
+    import difflib
+    from pathlib import Path
+
+    from swarm_evolve.mission.catalog import packaged_missions, resolve_mission
+
+    path = resolve_mission(name)
+    if Path(path).exists():
+        return path
+    given = Path(name)
+    names = list(packaged_missions())
+    close = difflib.get_close_matches(given.stem if given.suffix in (".xml", ".yaml") else given.name, names, n=1)
+    hint = f" (did you mean '{close[0]}'?)" if close else ""
+    raise UserError(f"{name}: mission file not found, and no packaged mission has that name{hint}; "
+                    f"swarm-run --list-missions lists them")
+
+
+def npz_format(path) -> str:
+    """The `format` an .npz file of this package declares (policy, member file), or "" for anything else."""
+    from pathlib import Path
+
+    from swarm_evolve import npz
+
+    try:
+        header = npz.headers(Path(path)).get("format")
+        if header is None or npz.nbytes(header) > 1024:
+            return ""
+        return str(npz.read(Path(path), ["format"])["format"])
+    except (npz.NpzError, OSError):
+        return ""

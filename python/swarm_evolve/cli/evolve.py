@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 
-from swarm_evolve.cli.common import Parser, UserError, add_version, guarded
+from swarm_evolve.cli.common import Parser, UserError, add_version, guarded, mission_argument
 
 _KEYS = ("algo", "iterations", "population", "sigma", "lr", "workers", "out", "seed", "episodes_per_sample",
          "test_every", "test_episodes", "policy", "team", "init", "backend", "address", "deadline")
@@ -114,7 +114,7 @@ def build_parser() -> Parser:
                              "(needs the tensorboard extra: pip install 'swarm-evolve[tensorboard]')")
     add_version(parser)
     parser.add_argument("-O", dest="overrides", action="append", default=[], metavar="KEY.PATH=VALUE",
-                        help="override a mission value (repeatable)")
+                        help="override a mission value (repeatable; default: none)")
     return parser
 
 
@@ -183,9 +183,7 @@ def train_main(argv: list[str]) -> int:
         except ConfigError as error:
             raise UserError(str(error)) from None
         if args.mission:
-            from swarm_evolve.mission.catalog import resolve_mission
-
-            values["mission"] = resolve_mission(args.mission)
+            values["mission"] = mission_argument(args.mission)
         for key in _KEYS:
             if getattr(args, key) is not None:
                 values[key] = getattr(args, key)
@@ -255,7 +253,7 @@ def plot_main(argv: list[str]) -> int:
         if args.label and len(args.label) != len(args.runs):
             raise UserError(f"{len(args.label)} --label for {len(args.runs)} runs")
         try:
-            print(_plot(args.runs, args.out, args.label, args.x))
+            print(f"wrote {_plot(args.runs, args.out, args.label, args.x)}")
         except (PlotError, RunFolderError) as error:
             raise UserError(str(error)) from None
         return 0

@@ -7,7 +7,8 @@ from __future__ import annotations
 import json
 import sys
 
-from swarm_evolve.cli.common import Parser, UserError, add_version, default_workers, guarded, workers_help
+from swarm_evolve.cli.common import (Parser, UserError, add_version, default_workers, guarded, mission_argument,
+                                     workers_help)
 from swarm_evolve.cli.run import policy_args
 
 
@@ -18,7 +19,8 @@ def build_parser() -> Parser:
     add_version(parser)
     parser.add_argument("mission", help="mission file (.xml or .yaml), or a packaged mission's name")
     parser.add_argument("--policy", dest="policies", action="append", default=[], metavar="TEAM=POLICY.npz",
-                        help="a team's policy file (repeatable); the first team given is the one judged")
+                        help="a team's policy file (repeatable); the first team given is the one judged (default: none; "
+                             "a team without one flies what the mission gives it)")
     parser.add_argument("--episodes", type=int, default=100, help="episodes, one per seed (default 100)")
     parser.add_argument("--workers", type=int, help=workers_help())
     parser.add_argument("--backend", choices=["local", "ray"], default="local",
@@ -28,7 +30,7 @@ def build_parser() -> Parser:
     parser.add_argument("--seed", type=int, default=0, help="match seed: which held-out seeds are played (default 0)")
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of a summary")
     parser.add_argument("-O", dest="overrides", action="append", default=[], metavar="KEY.PATH=VALUE",
-                        help="override a mission value (repeatable)")
+                        help="override a mission value (repeatable; default: none)")
     return parser
 
 
@@ -53,7 +55,6 @@ def main(argv: list[str] | None = None) -> int:
     def body() -> int:
         from swarm_evolve.evaluate import EvaluatorError
         from swarm_evolve.match import MatchError, play_match
-        from swarm_evolve.mission.catalog import resolve_mission
         from swarm_evolve.policy import PolicyError
 
         try:
@@ -62,7 +63,7 @@ def main(argv: list[str] | None = None) -> int:
                 raise UserError(f"--policy {member}: a match plays team policies (TEAM=POLICY.npz), not a member "
                                 "file of a whole layout")
             workers = default_workers() if args.workers is None else args.workers
-            report = play_match(resolve_mission(args.mission), policies, args.episodes, workers, args.seed,
+            report = play_match(mission_argument(args.mission), policies, args.episodes, workers, args.seed,
                                 args.overrides, args.backend, args.address)
         except (MatchError, PolicyError, EvaluatorError) as error:
             raise UserError(str(error)) from None

@@ -9,7 +9,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from swarm_evolve.cli.common import Parser, add_version, guarded
+from swarm_evolve.cli.common import Parser, add_version, guarded, npz_format
 from swarm_evolve.viz.errors import RenderError, ReplayError
 from swarm_evolve.viz.render import DEFAULT_SIZE, SUPPORTED, render
 
@@ -43,6 +43,10 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
 
     def body() -> int:
+        not_replay = _not_a_replay(args.replay)
+        if not_replay:
+            print(f"{PROG}: error: {args.replay}: {not_replay}", file=sys.stderr)
+            return 2
         try:
             out = render(args.replay, args.out, fps=args.fps, every=args.every, size=args.size, origin=args.origin)
         except (ReplayError, RenderError) as exc:
@@ -55,6 +59,19 @@ def main(argv: list[str] | None = None) -> int:
         return 0
 
     return guarded(body)
+
+
+def _not_a_replay(path: str) -> str:
+    """What to do instead when `path` is one of this package's other .npz files, or "" when it may be a replay."""
+    from swarm_evolve.layout.files import FORMAT as MEMBER_FORMAT
+    from swarm_evolve.policy import FORMAT as POLICY_FORMAT
+
+    kind = {POLICY_FORMAT: "a policy file", MEMBER_FORMAT: "a member file"}.get(npz_format(path))
+    if kind is None:
+        return ""
+    flag = "--policy TEAM=" if kind == "a policy file" else "--policy "
+    return (f"is {kind}, not a replay; record an episode flown by it, then draw that: "
+            f"swarm-run MISSION {flag}{path} --record REPLAY.npz (or --render OUT.gif at once)")
 
 
 def _positive(kind):

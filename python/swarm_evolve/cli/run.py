@@ -7,7 +7,8 @@ import os
 import sys
 from pathlib import Path
 
-from swarm_evolve.cli.common import Parser, UserError, add_version, guarded, interruptible
+from swarm_evolve.cli.common import Parser, UserError, add_version, guarded, interruptible, mission_argument
+from swarm_evolve.registry import KINDS
 
 
 def build_parser() -> Parser:
@@ -16,15 +17,17 @@ def build_parser() -> Parser:
                         help="mission file (.xml or .yaml), or the name of a packaged one (see --list-missions)")
     parser.add_argument("--seed", type=int, default=None, help="episode seed (default: the mission's run.seed)")
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of a summary")
-    parser.add_argument("--record", metavar="REPLAY.npz", help="save the episode's replay")
+    parser.add_argument("--record", metavar="REPLAY.npz", help="save the episode's replay (default: not saved)")
     parser.add_argument("--render", metavar="OUT.gif|.mp4|.html|.acmi",
-                        help="draw the episode, or write it for Tacview (see swarm-replay)")
+                        help="draw the episode, or write it for Tacview (see swarm-replay; default: not drawn)")
     parser.add_argument("-O", dest="overrides", action="append", default=[], metavar="KEY.PATH=VALUE",
-                        help="override a mission value, e.g. -O run.duration=60 (repeatable)")
+                        help="override a mission value, e.g. -O run.duration=60 (repeatable; default: none)")
     parser.add_argument("--policy", dest="policies", action="append", default=[], metavar="TEAM=POLICY.npz",
                         help="run a team's neural entities (or a named policy) on a policy file (repeatable); "
-                             "a member file (a trained layout's best.npz) is given alone, without TEAM=")
-    parser.add_argument("--list-plugins", action="store_true", help="list every plugin and its parameters")
+                             "a member file (a trained layout's best.npz) is given alone, without TEAM= (default: none, so "
+                             "networks fly their seeded initial weights)")
+    parser.add_argument("--list-plugins", nargs="?", const="all", metavar="KIND",
+                        help=f"list every plugin and its parameters, or those of one kind: {', '.join(KINDS)} (default: all kinds)")
     parser.add_argument("--list-missions", action="store_true", help="list the missions that ship with the package")
     add_version(parser)
     parser.add_argument("--check", action="store_true",
@@ -92,10 +95,10 @@ def main(argv: list[str] | None = None) -> int:
         from swarm_evolve import registry
         from swarm_evolve.sim import Simulator
 
-        from swarm_evolve.mission.catalog import describe, resolve_mission
+        from swarm_evolve.mission.catalog import describe
 
         if args.list_plugins:
-            print(registry.describe())
+            print(registry.describe(None if args.list_plugins == "all" else plugin_kind(args.list_plugins)))
             return 0
         if args.list_missions:
             print(describe())
@@ -111,7 +114,7 @@ def main(argv: list[str] | None = None) -> int:
             from swarm_evolve.viz.render import SUPPORTED
 
             check_output(args.render, "--render", SUPPORTED)
-        sim = Simulator(resolve_mission(args.mission), args.overrides)
+        sim = Simulator(mission_argument(args.mission), args.overrides)
         if args.check:
             print(check_report(sim))
             return 0
@@ -139,6 +142,9 @@ def main(argv: list[str] | None = None) -> int:
             print(json.dumps(result.to_dict()))
         else:
             print(summary(result))
+        for path in (args.record, args.render):  # on stderr with --json, whose stdout is one JSON object
+            if path:
+                print(f"wrote {path}", file=sys.stderr if args.json else sys.stdout)
         return 0
 
     return guarded(body)
@@ -159,10 +165,23 @@ def policy_args(items: list[str]) -> tuple[dict, str]:
         team, sep, path = item.partition("=")
         if not sep or not team or not path:
             raise UserError(f"--policy needs TEAM=POLICY.npz or a member file, got '{item}'")
+        if is_member_file(path):
+            raise UserError(f"--policy {item}: {path} is a member file (a trained layout, all its teams' networks "
+                            f"and gains), not one team's policy; give it alone: --policy {path}")
         if team in out:
             raise UserError(f"--policy given twice for '{team}'")
         out[team] = path
     return out, member
+
+
+def plugin_kind(kind: str) -> str:
+    if kind in KINDS:
+        return kind
+    import difflib
+
+    close = difflib.get_close_matches(kind, KINDS, n=1)
+    hint = f" (did you mean '{close[0]}'?)" if close else ""
+    raise UserError(f"--list-plugins {kind}: no such plugin kind{hint}; expected one of {', '.join(KINDS)}")
 
 
 def member_simulator(sim, path: str):

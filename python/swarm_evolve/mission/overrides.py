@@ -41,8 +41,14 @@ def _select(node: list, segment: str, walked: str, text: str, file: str) -> int:
     if len(matches) == 1:
         return matches[0]
     if not matches:
-        raise MissionError(f"{file}: override -O {text}: {walked} has no entry named '{segment}'; expected an index or a name",
-                           file=file, key=walked)
+        import difflib
+
+        names = list(dict.fromkeys(str(item[k]) for item in node if isinstance(item, dict)
+                                   for k in _NAME_KEYS if k in item))
+        close = difflib.get_close_matches(segment, names, n=1)
+        hint = f" (did you mean '{close[0]}'?)" if close else ""
+        raise MissionError(f"{file}: override -O {text}: {walked} has no entry named '{segment}'{hint}; expected an "
+                           f"index or a name: {', '.join(names) or 'none'}", file=file, key=walked)
     raise MissionError(f"{file}: override -O {text}: {walked} has {len(matches)} entries named '{segment}'; use an index",
                        file=file, key=walked)
 

@@ -90,8 +90,12 @@ def option_names(cls: type) -> list[str]:
 def reject_unknown(cls: type, unknown: Mapping[str, object]) -> None:
     # Constructors take **unknown only to turn a misspelt option into a ValueError that lists the valid ones.
     if unknown:
+        import difflib
+
+        close = {key: difflib.get_close_matches(key, option_names(cls), n=1) for key in sorted(unknown)}
+        hint = "".join(f" (did you mean '{match[0]}' for '{key}'?)" for key, match in close.items() if match)
         raise ValueError(
-            f"unknown option(s) {sorted(unknown)} for {cls.__name__}; expected some of {option_names(cls)}"
+            f"unknown option(s) {sorted(unknown)} for {cls.__name__}{hint}; expected some of {option_names(cls)}"
         )
 
 
