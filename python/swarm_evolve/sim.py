@@ -14,6 +14,7 @@ import numpy as np
 
 from swarm_evolve import _core
 from swarm_evolve import policy as policy_files
+from swarm_evolve.batch import Results, split_rows
 from swarm_evolve.errors import MissionError
 from swarm_evolve.mission import MissionSpec, load_mission
 from swarm_evolve.replay import build_replay, save_replay
@@ -225,14 +226,18 @@ class Simulator:
         raw = self._data.run(seed, record, profile)
         return self._result(seed, raw, time.perf_counter() - start)
 
-    def rollout(self, members: list[dict | None], seeds: list[int], record: bool = False,
-                gains: list[Mapping | None] | None = None) -> list[EpisodeResult]:
+    def rollout(self, members: list[dict | None] | Mapping, seeds: list[int], record: bool = False,
+                gains: list[Mapping | None] | None = None) -> Results:
         """Episode b plays `members[b]` (a `policies` mapping, as `run` takes) with `gains[b]` (as `run` takes
         them; none by default) on `seeds[b]`, all B episodes in lockstep with the GIL released. Each network
         runs one matrix product per layer over the live agents of every episode that gives it the same
         parameters, with a summation order fixed per output, so each result equals
         `run(seeds[b], members[b], gains=gains[b])` to the bit, whatever B and its batch mates.
-        Each result's wall_time is the batch's divided by B."""
+        `members` may also be one mapping of (B, P) arrays, row b for episode b (e.g. {"blue":
+        pop.members()}). Each result's wall_time is the batch's divided by B; the list's `scores(team)` is
+        the (B,) array of that team's scores (swarm_evolve/batch.py)."""
+        if isinstance(members, Mapping):
+            members = split_rows(members, len(seeds))
         if len(members) != len(seeds):
             raise ValueError(f"{len(members)} members for {len(seeds)} seeds")
         if gains is not None and len(gains) != len(seeds):
@@ -245,7 +250,7 @@ class Simulator:
         start = time.perf_counter()
         raws = self._batch.run(seeds, resolved, record, engine_gains)
         wall = (time.perf_counter() - start) / max(1, len(seeds))
-        return [self._result(seed, raw, wall) for seed, raw in zip(seeds, raws)]
+        return Results(self._result(seed, raw, wall) for seed, raw in zip(seeds, raws))
 
     def episode(self, seed: int | None = None, policies: dict | None = None, gains: Mapping | None = None):
         """One episode to step from Python (`swarm_evolve.Episode`): observe, read or write, advance.

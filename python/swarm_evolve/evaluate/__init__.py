@@ -9,11 +9,12 @@ from swarm_evolve.evaluate.jobs import (Distribution, EpisodeJob, ExplicitMember
 from swarm_evolve.evaluate.errors import EvaluatorError
 from swarm_evolve.evaluate.local import LocalPool
 from swarm_evolve.evaluate.protocol import Evaluator
+from swarm_evolve.evaluate.vectors import score_vectors
 from swarm_evolve.evaluate.seeds import (episode_seeds, match_seeds, noise_seed_sequence, pool_generator,
                                   team_noise_seed_sequence, test_seeds)
 
 __all__ = ["BACKENDS", "Distribution", "EpisodeJob", "EvaluationContext", "Evaluator", "EvaluatorError",
            "ExplicitMember", "LocalPool", "Member", "Opponent", "SampleResult", "SeededMember", "episode_seeds",
            "match_seeds", "noise_seed_sequence", "open_evaluator", "pool_generator", "population_distribution",
-           "population_jobs", "population_members", "rollout", "run_job", "run_jobs", "team_noise_seed_sequence",
-           "test_seeds"]
+           "population_jobs", "population_members", "rollout", "run_job", "run_jobs", "score_vectors",
+           "team_noise_seed_sequence", "test_seeds"]

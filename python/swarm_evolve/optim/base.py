@@ -193,6 +193,13 @@ class Optimizer:
         return f
 
     def tell(self, population: Population, fitness: np.ndarray) -> dict[str, float]:
+        """Updates the search distribution from one generation and advances the iteration by one.
+
+        `population` is the Population the latest `ask` returned (an older one is refused, since its update
+        would be silently wrong); `fitness` holds one finite value per member, in member order, and is
+        MAXIMIZED: higher is better (negate a loss). Returns the iteration's metrics: the step's and the
+        mean's norms (`update_norm`, `param_norm`), the σ it sampled with (`sigma_mean`, `sigma_min`,
+        `sigma_max`), fitness statistics and the algorithm's own."""
         f = self._check_told(population, fitness)
         before = self.state.mean.copy()
         metrics = {"iteration": float(self.iteration), "population": float(f.size)}
