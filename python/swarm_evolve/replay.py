@@ -12,6 +12,27 @@ FORMAT_VERSION = 1
 EVENT_TYPES = _core.EVENT_TYPES
 
 
+def coalitions(teams) -> list[str]:
+    """Each team's coalition: the names of the teams allied with it, directly or through an ally, joined
+    with '+' in mission order ('blue+green'); a team without allies is its own ('red')."""
+    names = [t.name for t in teams]
+    root = list(range(len(names)))
+
+    def find(i: int) -> int:
+        while root[i] != i:
+            i = root[i]
+        return i
+
+    for i, team in enumerate(teams):
+        for ally in team.allies:
+            if ally in names:
+                root[find(names.index(ally))] = find(i)
+    members = {}
+    for i in range(len(names)):
+        members.setdefault(find(i), []).append(names[i])
+    return ["+".join(members[find(i)]) for i in range(len(names))]
+
+
 def build_replay(mission, agent_team: list[int], agent_kind: list[str], raw: dict,
                  agent_group: list[int] | None = None) -> dict[str, np.ndarray]:
     """Turns the engine's recording into the replay arrays; with `agent_group`, also each agent's entity
@@ -32,6 +53,7 @@ def build_replay(mission, agent_team: list[int], agent_kind: list[str], raw: dic
         "team_colour": np.array([t.colour for t in mission.teams], dtype=np.uint8).reshape(-1, 3),
         "team_base": np.array([t.base for t in mission.teams], dtype=np.float64).reshape(-1, 3),
         "team_base_radius": np.array([t.base_radius for t in mission.teams], dtype=np.float64),
+        "team_coalition": np.array(coalitions(mission.teams), dtype=np.str_),
     }
     if agent_group is not None:
         group_names = [e.name for e in mission.entities]

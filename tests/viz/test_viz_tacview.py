@@ -4,10 +4,12 @@ bases, and every kill, collision and base hit, in Tacview's position and attitud
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
 
+import swarm_evolve
 from acmi_reader import read_acmi, read_text
 from swarm_evolve.viz import render
 from swarm_evolve.viz.tacview import DEFAULT_ORIGIN, EARTH_RADIUS
@@ -57,6 +59,64 @@ def test_header_and_reference_point(recording):
     assert float(rec.globals["ReferenceLatitude"]) == ORIGIN[0]
     assert float(rec.globals["ReferenceLongitude"]) == ORIGIN[1]
     assert rec.globals["ReferenceTime"].endswith("Z") and rec.globals["Title"] == "synthetic"
+    assert re.fullmatch(r"\d{4}-\d\d-\d\dT\d\d:\d\d:\d\dZ", rec.globals["RecordingTime"])
+    assert rec.globals["DataRecorder"] == f"swarm-evolve {swarm_evolve.__version__}"
+
+
+def test_a_kill_names_the_shooter_as_the_second_object(recording):
+    data, rec = recording
+    ids = {int(o.props["CallSign"].split()[-1]): o.id for o in agent_objects(rec).values()}
+    kills = sorted(ids_ for _, kind, ids_, text in rec.events if kind == "Destroyed" and "shot down" in text)
+    expected = sorted([ids[int(v)], ids[int(k)]] for k, v in zip(data["kill_killer"], data["kill_victim"]))
+    assert kills == expected and len(kills) > 0
+
+
+def test_collisions_name_the_other_aircraft_and_a_ground_crash_reads_once(recording):
+    data, rec = recording
+    ids = {int(o.props["CallSign"].split()[-1]): o.id for o in agent_objects(rec).values()}
+    label = {i: f"{data['team'][i]} {i}" for i in ids}
+    crashes = {tuple(ids_): text for _, kind, ids_, text in rec.events if kind == "Destroyed" and "shot down" not in text}
+    assert crashes[(ids[0], ids[1])] == f"{label[0]}: midair collision with {label[1]}"
+    assert crashes[(ids[1], ids[0])] == f"{label[1]}: midair collision with {label[0]}"
+    assert crashes[(ids[2],)] == f"{label[2]} crashed into the ground"
+
+
+def test_every_shot_is_an_event_naming_shooter_and_target(recording):
+    data, rec = recording
+    ids = {int(o.props["CallSign"].split()[-1]): o.id for o in agent_objects(rec).values()}
+    shots = sorted((round(t, 3), ids_[0], ids_[1], text.rsplit(": ", 1)[1]) for t, kind, ids_, text in rec.events
+                   if kind == "Message" and " fired at " in text)
+    expected = sorted((round(float(t), 3), ids[int(a)], ids[int(b)], "hit" if h else "missed")
+                      for t, a, b, h in zip(data["shot_t"], data["shot_shooter"], data["shot_target"], data["shot_hit"]))
+    assert shots == expected and len(shots) > 0
+
+
+def test_allied_teams_share_a_coalition_and_groups_are_entity_groups(replay, tmp_path):
+    data = dict(replay)
+    data["team_names"] = np.array(["blue", "red"])
+    data["team_coalition"] = np.array(["blue+red", "blue+red"])
+    data["group"] = np.array([f"wing{i % 2}" for i in range(len(data["team"]))])
+    data["group_names"] = np.array(["wing0", "wing1"])
+    rec = read_acmi(render(data, tmp_path / "run.acmi"))
+    assert {o.props["Coalition"] for o in rec.objects.values()} == {"blue+red"}
+    for i, obj in agent_objects(rec).items():
+        assert obj.props["Group"] == f"wing{i % 2}"
+        assert obj.props["Color"] == {"blue": "Blue", "red": "Red"}[str(data["team"][i])]  # colours stay per team
+
+
+def test_the_engine_writes_each_teams_coalition():
+    from swarm_evolve.replay import coalitions
+    from swarm_evolve.sim import Simulator
+    from tests.conftest import MISSIONS
+
+    assert coalitions(Simulator(str(MISSIONS / "base_attack_small.yaml")).mission.teams) == ["blue", "red"]
+    sim = Simulator(str(MISSIONS / "escorted_strike.yaml"))
+    result = sim.run(record=True, seed=1)
+    teams = [t.name for t in sim.mission.teams]
+    allied = {t.name: set(t.allies) for t in sim.mission.teams}
+    coalition = dict(zip(teams, result.replay["team_coalition"].tolist()))
+    for team, allies in allied.items():
+        assert all(coalition[a] == coalition[team] for a in allies)
 
 
 def test_every_agent_has_its_whole_track(recording):
@@ -134,7 +194,7 @@ def test_every_kill_collision_and_base_hit_is_an_event(recording):
     for t, kind, ids_, _ in rec.events:  # each destroyed object is removed at its event's time
         if kind == "Destroyed":
             assert rec.objects[ids_[0]].removed_at == pytest.approx(t)
-    hits = [(t, ids_, text) for t, kind, ids_, text in rec.events if kind == "Message"]
+    hits = [(t, ids_, text) for t, kind, ids_, text in rec.events if kind == "Message" and "base" in text]
     assert len(hits) == 1 and hits[0][0] == pytest.approx(data["base_hit_t"][0])
     assert ids[5] in hits[0][1] and "blue base" in hits[0][2]
     assert rec.objects[ids[5]].removed_at == pytest.approx(hits[0][0])
@@ -144,7 +204,10 @@ def test_zipped_recording_holds_the_same_text(replay, tmp_path):
     plain = render(replay, tmp_path / "run.acmi")
     zipped = render(replay, tmp_path / "run.zip.acmi")
     assert zipped.read_bytes()[:2] == b"PK"
-    assert read_text(zipped) == read_text(plain)
+    def text(path):  # but the export's wall-clock time, which may differ by a second
+        return [line for line in read_text(path).splitlines() if not line.startswith("0,RecordingTime=")]
+
+    assert text(zipped) == text(plain)
     assert read_acmi(zipped).globals["ReferenceLatitude"] == f"{DEFAULT_ORIGIN[0]:.7f}"
 
 

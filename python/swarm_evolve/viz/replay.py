@@ -66,6 +66,9 @@ OPTIONAL: dict[str, tuple[str, tuple[str | int, ...]]] = {
     "group": ("str", ("N",)),
     "group_names": ("str", ("G",)),
 }
+# Checked when present, on its own: each team's coalition, which allied teams share (issue #32; writers
+# since then, swarm_evolve/replay.py coalitions); a reader without it gives each team its own.
+COALITION = ("team_coalition", ("str", ("M",)))
 
 # Index keys and the half-open range [low, count of dimension) their values must lie in.
 _INDEX_RANGES = {
@@ -107,7 +110,7 @@ def load_replay(path: str | Path) -> dict[str, Any]:
         if size > MAX_BYTES:
             raise ReplayError(f"{path}: its arrays declare {size / 2**30:.1f} GiB; expected at most "
                               f"{MAX_BYTES / 2**30:.1f} GiB (half this machine's memory)")
-        data = npz.read(path, [*SCHEMA, *(key for key in OPTIONAL if key in declared)])
+        data = npz.read(path, [*SCHEMA, *(key for key in (*OPTIONAL, COALITION[0]) if key in declared)])
     except npz.NpzError as error:
         raise ReplayError(f"{path}: not a readable replay (.npz archive): {error}") from None
     return validate_replay(data, source=str(path))
@@ -143,6 +146,10 @@ def validate_replay(data: Mapping[str, Any], source: str = "<replay>") -> dict[s
         unknown = sorted(set(out["group"].tolist()) - set(out["group_names"].tolist()))
         if unknown:
             raise ReplayError(f"{source}: key 'group' names group(s) {unknown} that are not in 'group_names'")
+    key, (dtype_class, shape) = COALITION
+    if key in data:
+        out[key] = _check_dtype(np.asarray(data[key]), key, dtype_class, source)
+        _check_shape(out[key], key, shape, dims, source)
     _check_values(out, {name: size for name, (size, _) in dims.items()}, source)
     return out
 

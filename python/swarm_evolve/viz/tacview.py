@@ -12,6 +12,9 @@ Tacview's conventions (Technical Reference - ACMI flight recordings 2.2) against
 - yaw: Tacview's is clockwise from north; the replay's is counter-clockwise from east, so Yaw = 90 - yaw.
   Heading (the yaw in the flat world) is the same number, since the flat world's north is Tacview's north.
 Angles are in degrees. Object ids are hexadecimal: bases 1..M, agents M+1..M+N (replay row + M + 1).
+Allied teams share a coalition (`team_coalition` in the replay; each team keeps its colour), an agent's
+Group= is its entity group, and a shot, which the gun resolves at once (no projectile to track), is an
+`Event=Message` naming the shooter and the target.
 """
 
 from __future__ import annotations
@@ -19,6 +22,7 @@ from __future__ import annotations
 import io
 import math
 import zipfile
+from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -83,18 +87,23 @@ def _text(value: str) -> str:
     return str(value).replace(",", "\\,")
 
 
-def acmi_text(replay: Mapping[str, Any], every: int = 1, origin: tuple[float, float] = DEFAULT_ORIGIN) -> str:
+def acmi_text(replay: Mapping[str, Any], every: int = 1, origin: tuple[float, float] = DEFAULT_ORIGIN,
+              recorded: datetime | None = None) -> str:
     """The ACMI 2.2 text of a validated replay, sampling every `every`-th recorded step for the tracks.
 
-    Events keep their own times: a kill or collision is `Event=Destroyed` for each agent it destroys,
-    followed by the object's removal; a base hit is an `Event=Message` naming the base and the agent, followed
-    by the agent's removal.
+    Events keep their own times: a kill or collision is `Event=Destroyed` for each agent it destroys (with
+    the shooter, or the other aircraft, as the second object), followed by the object's removal; a base hit
+    is an `Event=Message` naming the base and the agent, followed by the agent's removal; a shot is an
+    `Event=Message` naming shooter and target. RecordingTime is `recorded` (default: now), the wall-clock
+    time of the export, since the replay's clock starts at ReferenceTime.
     """
     lat0, lon0 = origin
     t, pos, att, alive = replay["t"], replay["pos"], replay["att"], replay["alive"]
     names = [str(n) for n in replay["team_names"]]
     team = [str(n) for n in replay["team"]]
     colour = {name: nearest_colour(rgb) for name, rgb in zip(names, replay["team_colour"])}
+    coalition = dict(zip(names, (str(c) for c in replay.get("team_coalition", names))))
+    group = [str(g) for g in replay.get("group", team)]
     M = len(names)
     agent_id = [format(M + 1 + i, "x") for i in range(len(team))]
     base_id = [format(1 + m, "x") for m in range(M)]
@@ -106,7 +115,7 @@ def acmi_text(replay: Mapping[str, Any], every: int = 1, origin: tuple[float, fl
         base = replay["team_base"][m]
         lon, lat, alt = transform(base[None], np.zeros((1, 3)), lat0)[0][:3]
         lines.append((float(t[0]), 0, f"{base_id[m]},T={lon:.7f}|{lat:.7f}|{alt:.2f}|{base[0]:.2f}|{base[1]:.2f},"
-                      f"Type=Ground+Static+Building,Name={_text(name)} base,Coalition={_text(name)},"
+                      f"Type=Ground+Static+Building,Name={_text(name)} base,Coalition={_text(coalition[name])},"
                       f"Color={colour[name]},Radius={float(replay['team_base_radius'][m]):.1f}"))
 
     death = _death_times(replay)
@@ -121,7 +130,8 @@ def acmi_text(replay: Mapping[str, Any], every: int = 1, origin: tuple[float, fl
             now = _fields(fields[k, i])
             if previous is None:
                 header = (f",Type={acmi_type(str(replay['kind'][i]))},Name={_text(replay['kind'][i])},"
-                          f"CallSign={_text(label[i])},Coalition={_text(team[i])},Group={_text(team[i])},"
+                          f"CallSign={_text(label[i])},Coalition={_text(coalition[team[i]])},"
+                          f"Group={_text(group[i])},"
                           f"Color={colour[team[i]]}")
                 lines.append((float(t[row]), 0, f"{agent_id[i]},T={'|'.join(now)}{header}"))
             elif now != previous:
@@ -138,15 +148,23 @@ def acmi_text(replay: Mapping[str, Any], every: int = 1, origin: tuple[float, fl
             lines.append((gone, 1, f"0,Event=LeftArea|{agent_id[i]}|"))
             lines.append((gone, 2, f"-{agent_id[i]}"))
 
+    for ts, shooter, target, hit in zip(replay["shot_t"], replay["shot_shooter"], replay["shot_target"],
+                                        replay["shot_hit"]):
+        lines.append((float(ts), 1, f"0,Event=Message|{agent_id[shooter]}|{agent_id[target]}|"
+                      f"{_text(label[shooter])} fired at {_text(label[target])}: {'hit' if hit else 'missed'}"))
+    # The destroyed object first, then the one that destroyed it (Tacview credits the kill to the second).
     for tk, killer, victim in zip(replay["kill_t"], replay["kill_killer"], replay["kill_victim"]):
-        lines.append((float(tk), 1, f"0,Event=Destroyed|{agent_id[victim]}|"
+        lines.append((float(tk), 1, f"0,Event=Destroyed|{agent_id[victim]}|{agent_id[killer]}|"
                       f"{_text(label[victim])} shot down by {_text(label[killer])}"))
     for tc, a, b, kind in zip(replay["collision_t"], replay["collision_a"], replay["collision_b"],
                               replay["collision_kind"]):
-        pairs = [(a, "the ground")] if b < 0 else [(a, label[b]), (b, label[a])]
-        for victim, other in pairs:
-            lines.append((float(tc), 1, f"0,Event=Destroyed|{agent_id[victim]}|"
-                          f"{_text(label[victim])}: {kind} collision with {_text(other)}"))
+        if b < 0:
+            lines.append((float(tc), 1, f"0,Event=Destroyed|{agent_id[a]}|{_text(label[a])} crashed into the "
+                                        f"ground"))
+            continue
+        for victim, other in ((a, b), (b, a)):
+            lines.append((float(tc), 1, f"0,Event=Destroyed|{agent_id[victim]}|{agent_id[other]}|"
+                          f"{_text(label[victim])}: {kind} collision with {_text(label[other])}"))
     for th, agent, hit_team in zip(replay["base_hit_t"], replay["base_hit_agent"], replay["base_hit_team"]):
         lines.append((float(th), 1, f"0,Event=Message|{base_id[hit_team]}|{agent_id[agent]}|"
                       f"{_text(label[agent])} hit the {_text(names[hit_team])} base"))
@@ -154,7 +172,11 @@ def acmi_text(replay: Mapping[str, Any], every: int = 1, origin: tuple[float, fl
     out = io.StringIO()
     out.write("\ufeffFileType=text/acmi/tacview\nFileVersion=2.2\n")
     out.write(f"0,ReferenceTime={REFERENCE_TIME}\n0,ReferenceLongitude={lon0:.7f}\n0,ReferenceLatitude={lat0:.7f}\n")
-    out.write(f"0,DataSource=swarm,Title={_text(replay['mission'])}\n")
+    from swarm_evolve import __version__
+
+    recorded = recorded or datetime.now(timezone.utc)
+    out.write(f"0,RecordingTime={recorded.astimezone(timezone.utc).strftime('%Y-%m-%dT%H:%M:%SZ')}\n")
+    out.write(f"0,DataSource=swarm,DataRecorder=swarm-evolve {__version__},Title={_text(replay['mission'])}\n")
     frame = None
     for time, _, line in sorted(lines, key=lambda item: (item[0], item[1])):
         if time != frame:
