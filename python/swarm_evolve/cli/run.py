@@ -83,8 +83,17 @@ def check_report(sim) -> str:
     for info in sim.policies.values():
         lines.append(f"policy {info.name}: {info.shape} {info.activation}, {info.n_params} parameters, "
                      f"{info.n_agents} agents ({', '.join(info.teams)})")
-    lines.extend(f"warning: {w}" for w in spec.warnings)
-    lines.append(f"ok: {len(spec.warnings)} warning(s)")
+    if spec.optimize is not None:
+        from swarm_evolve.layout import mission_layout
+
+        layout = mission_layout(sim)
+        who = f", fitness of team {spec.optimize.team}" if spec.optimize.team else ""
+        lines.append(f"optimize: trains {layout.describe()}, {layout.size} parameters in all{who}")
+    flying = {e.team for e in spec.entities if e.count > 0}
+    warnings = list(spec.warnings) + [f"team {t.name} has no agents: no entity group of it has a count above 0"
+                                      for t in spec.teams if t.name not in flying]
+    lines.extend(f"warning: {w}" for w in warnings)
+    lines.append(f"ok: {len(warnings)} warning(s)")
     return "\n".join(lines)
 
 
