@@ -105,12 +105,10 @@ def test_an_interrupt_before_the_run_wrote_its_folder_gives_no_resume_command(tm
         raise KeyboardInterrupt  # as if Ctrl-C came before the run folder's config.json was written
 
     monkeypatch.setattr(Trainer, "run", interrupted)
-    previous = signal.getsignal(signal.SIGTERM)  # the command installs its own; pytest's comes back after
-    try:
-        code = evolve.main([TRAIN_MISSION, "--out", str(tmp_path / "run"), "--workers", "1", "--quiet"])
-    finally:
-        signal.signal(signal.SIGTERM, previous)
+    previous = signal.getsignal(signal.SIGTERM)
+    code = evolve.main([TRAIN_MISSION, "--out", str(tmp_path / "run"), "--workers", "1", "--quiet"])
     assert code == 130 and capsys.readouterr().err == "interrupted\n"
+    assert signal.getsignal(signal.SIGTERM) is previous  # the command's own handler is gone again
 
 
 @pytest.mark.parametrize("sig", SIGNALS)

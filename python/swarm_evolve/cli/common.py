@@ -123,10 +123,13 @@ def guarded(body: Callable[[], int], on_interrupt: Callable[[], str] | None = No
     """Runs a command's body: its user errors exit 2 with one line, Ctrl-C or SIGTERM exit 130 with
     "interrupted" and, when `on_interrupt` gives one, a line saying how to go on; a Python warning (a policy
     trained on another mission) is one `warning:` line."""
+    import signal
     import warnings
 
     from swarm_evolve.errors import MissionError
 
+    # Put back on the way out, for a caller that runs a command's main() in its own process (a test).
+    previous = signal.getsignal(signal.SIGTERM), warnings.showwarning
     stop_on_sigterm()
     warnings.showwarning = one_line_warning
     try:
@@ -146,6 +149,9 @@ def guarded(body: Callable[[], int], on_interrupt: Callable[[], str] | None = No
         # The reader (e.g. `| head`) went away; say nothing more and exit quietly.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
+    finally:
+        signal.signal(signal.SIGTERM, previous[0])
+        warnings.showwarning = previous[1]
 
 
 def mission_argument(name: str) -> str:
