@@ -26,7 +26,6 @@ worth 50) cannot rank the arms.
 
 from __future__ import annotations
 
-import argparse
 import csv
 import json
 import sys
@@ -36,7 +35,7 @@ from pathlib import Path
 import numpy as np
 
 from swarm_evolve import policy as policy_files
-from swarm_evolve.cli.common import UserError, guarded, stop_on_sigterm
+from swarm_evolve.cli.common import Parser, UserError, guarded
 from swarm_evolve.evaluate import EpisodeJob, ExplicitMember, LocalPool, test_seeds
 from swarm_evolve.layout import policy_layout
 from swarm_evolve.layout.files import load_member
@@ -271,7 +270,7 @@ def plot(runs: dict[str, list[list[dict]]], out: Path, title: str) -> Path:
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = Parser(description=__doc__.splitlines()[0])
     parser.add_argument("study", choices=sorted(STUDIES))
     parser.add_argument("--population", type=int, help="N (default: the study's, 300)")
     parser.add_argument("--iterations", type=int, help="iterations per run (default: the study's)")
@@ -330,7 +329,6 @@ def main() -> int:
 def run_study(main) -> None:
     """Runs a study script's main. A study runs for hours: Ctrl-C or SIGTERM stops it cleanly (the pool shut
     down, "interrupted", exit 130) and the same command continues it from the checkpoints it left."""
-    stop_on_sigterm()
     sys.exit(guarded(main))
 
 

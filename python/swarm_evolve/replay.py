@@ -13,6 +13,27 @@ from swarm_evolve.replay_format import COLLISION_KINDS, FORMAT_VERSION, typed
 EVENT_TYPES = _core.EVENT_TYPES
 
 
+def coalitions(teams) -> list[str]:
+    """Each team's coalition: the names of the teams allied with it, directly or through an ally, joined
+    with '+' in mission order ('blue+green'); a team without allies is its own ('red')."""
+    names = [t.name for t in teams]
+    root = list(range(len(names)))
+
+    def find(i: int) -> int:
+        while root[i] != i:
+            i = root[i]
+        return i
+
+    for i, team in enumerate(teams):
+        for ally in team.allies:
+            if ally in names:
+                root[find(names.index(ally))] = find(i)
+    members = {}
+    for i in range(len(names)):
+        members.setdefault(find(i), []).append(names[i])
+    return ["+".join(members[find(i)]) for i in range(len(names))]
+
+
 def build_replay(mission, agent_team: list[int], agent_kind: list[str], raw: dict,
                  agent_group: list[int] | None = None) -> dict[str, np.ndarray]:
     """Turns the engine's recording into the replay arrays; with `agent_group`, also each agent's entity
@@ -35,6 +56,7 @@ def build_replay(mission, agent_team: list[int], agent_kind: list[str], raw: dic
         "team_colour": np.array([t.colour for t in mission.teams]).reshape(-1, 3),
         "team_base": np.array([t.base for t in mission.teams]).reshape(-1, 3),
         "team_base_radius": [t.base_radius for t in mission.teams],
+        "team_coalition": coalitions(mission.teams),
     }
     if "score" in raw:  # the engine's recorder has it; a recording made step by step from Python may not
         out["score"] = raw["score"]

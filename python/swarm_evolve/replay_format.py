@@ -58,11 +58,13 @@ SCHEMA: dict[str, tuple[str, tuple[str | int, ...]]] = {
 
 # Keys a replay may hold, checked when present: each agent's entity group and the groups' names (written
 # together, since per-group statistics), and each team's running score by the mission's metric, had the
-# episode ended at that step (its last row is the episode's result).
+# episode ended at that step (its last row is the episode's result); each team's coalition, the names of it
+# and its allies joined with '+' (replay.coalitions; a replay without it gives each team its own).
 OPTIONAL: dict[str, tuple[str, tuple[str | int, ...]]] = {
     "group": ("str", ("N",)),
     "group_names": ("str", ("G",)),
     "score": ("float", ("T", "M")),
+    "team_coalition": ("str", ("M",)),
 }
 TOGETHER = (("group", "group_names"),)  # read only when all of them are there
 

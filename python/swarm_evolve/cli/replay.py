@@ -9,15 +9,15 @@ from __future__ import annotations
 import argparse
 import sys
 
-from swarm_evolve.cli.common import add_version
+from swarm_evolve.cli.common import Parser, add_version, guarded, npz_format
 from swarm_evolve.viz.errors import RenderError, ReplayError
 from swarm_evolve.viz.render import DEFAULT_SIZE, SUPPORTED, render
 
 PROG = "swarm-replay"
 
 
-def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+def build_parser() -> Parser:
+    parser = Parser(
         prog=PROG,
         description="Draw a swarm replay (.npz) as a GIF, an MP4 (needs ffmpeg) or an HTML player, or write it "
                     "as a Tacview recording (.acmi, or zipped as .zip.acmi).",
@@ -47,16 +47,37 @@ def add_drawing_options(parser: argparse.ArgumentParser) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
-    try:
-        out = render(args.replay, args.out, fps=args.fps, every=args.every, size=args.size, origin=args.origin)
-    except (ReplayError, RenderError) as exc:
-        print(f"{PROG}: error: {exc}", file=sys.stderr)
-        return 2
-    except OSError as exc:  # e.g. the output folder is not writable
-        print(f"{PROG}: error: cannot write '{args.out}': {exc.strerror or exc}", file=sys.stderr)
-        return 2
-    print(f"{PROG}: wrote {out}")
-    return 0
+
+    def body() -> int:
+        not_replay = _not_a_replay(args.replay)
+        if not_replay:
+            print(f"{PROG}: error: {args.replay}: {not_replay}", file=sys.stderr)
+            return 2
+        try:
+            out = render(args.replay, args.out, fps=args.fps, every=args.every, size=args.size, origin=args.origin)
+        except (ReplayError, RenderError) as exc:
+            print(f"{PROG}: error: {exc}", file=sys.stderr)
+            return 2
+        except OSError as exc:  # e.g. the output folder is not writable
+            print(f"{PROG}: error: cannot write '{args.out}': {exc.strerror or exc}", file=sys.stderr)
+            return 2
+        print(f"{PROG}: wrote {out}")
+        return 0
+
+    return guarded(body)
+
+
+def _not_a_replay(path: str) -> str:
+    """What to do instead when `path` is one of this package's other .npz files, or "" when it may be a replay."""
+    from swarm_evolve.layout.files import FORMAT as MEMBER_FORMAT
+    from swarm_evolve.policy import FORMAT as POLICY_FORMAT
+
+    kind = {POLICY_FORMAT: "a policy file", MEMBER_FORMAT: "a member file"}.get(npz_format(path))
+    if kind is None:
+        return ""
+    flag = "--policy TEAM=" if kind == "a policy file" else "--policy "
+    return (f"is {kind}, not a replay; record an episode flown by it, then draw that: "
+            f"swarm-run MISSION {flag}{path} --record REPLAY.npz (or --render OUT.gif at once)")
 
 
 def _positive(kind):

@@ -90,8 +90,12 @@ def option_names(cls: type) -> list[str]:
 def reject_unknown(cls: type, unknown: Mapping[str, object]) -> None:
     # Constructors take **unknown only to turn a misspelt option into a ValueError that lists the valid ones.
     if unknown:
+        import difflib
+
+        close = {key: difflib.get_close_matches(key, option_names(cls), n=1) for key in sorted(unknown)}
+        hint = "".join(f" (did you mean '{match[0]}' for '{key}'?)" for key, match in close.items() if match)
         raise ValueError(
-            f"unknown option(s) {sorted(unknown)} for {cls.__name__}; expected some of {option_names(cls)}"
+            f"unknown option(s) {sorted(unknown)} for {cls.__name__}{hint}; expected some of {option_names(cls)}"
         )
 
 
@@ -204,6 +208,13 @@ class Optimizer:
         return f
 
     def tell(self, population: Population, fitness: np.ndarray) -> dict[str, float]:
+        """Updates the search distribution from one generation and advances the iteration by one.
+
+        `population` is the Population the latest `ask` returned (an older one is refused, since its update
+        would be silently wrong); `fitness` holds one finite value per member, in member order, and is
+        MAXIMIZED: higher is better (negate a loss). Returns the iteration's metrics: the step's and the
+        mean's norms (`update_norm`, `param_norm`), the σ it sampled with (`sigma_mean`, `sigma_min`,
+        `sigma_max`), fitness statistics and the algorithm's own."""
         f = self._check_told(population, fitness)
         before = self.state.mean.copy()
         metrics = {"iteration": float(self.iteration), "population": float(f.size)}
