@@ -71,7 +71,7 @@ def test_swarm_evolve_prints_every_resolved_setting_first(tmp_path):
     assert "workers    1 on backend local" in text
     assert "tests      none" in text
     assert f"run folder {tmp_path / 'run'}" in text
-    assert lines[-1].startswith("iteration 1: train median")  # the result still ends the output
+    assert lines[-1].startswith("iteration 1, train median")  # the result still ends the output
 
 
 def test_the_summary_names_the_parameters_of_each_block(tmp_path):
