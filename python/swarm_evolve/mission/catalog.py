@@ -34,12 +34,15 @@ def resolve_mission(name: str) -> str:
     """A packaged mission's path for a bare name (e.g. base_attack or base_attack.yaml); anything else as it is,
     so a missing path still gets the loader's "mission file not found"."""
     path = Path(name)
-    if path.exists() or len(path.parts) != 1:
-        return name
-    folder = missions_dir()
-    for candidate in ([folder / name] if path.suffix else [folder / f"{name}{s}" for s in SUFFIXES]):
-        if candidate.is_file():
-            return str(candidate)
+    try:
+        if path.exists() or len(path.parts) != 1:
+            return name
+        folder = missions_dir()
+        for candidate in ([folder / name] if path.suffix else [folder / f"{name}{s}" for s in SUFFIXES]):
+            if candidate.is_file():
+                return str(candidate)
+    except OSError:  # a name the system refuses (over 255 bytes): the loader says so with the name
+        pass
     return name
 
 

@@ -94,6 +94,9 @@ def _read_xml(data: bytes, file: str) -> tuple[dict, Lines]:
             if tag in XML_LISTS:
                 key = XML_LISTS[tag]
                 items = parent.setdefault(key, [])
+                if not isinstance(items, list):  # a <teams> element came first and took the key
+                    raise MissionError(f"{file}:{line}: <{tag}> after a <{key}> element; expected <{tag}> "
+                                       f"elements alone, with no <{key}> element", file=file, line=line, key=key)
                 lines.setdefault(parent_path + (key,), line)
                 path = parent_path + (key, len(items))
                 items.append(node)
@@ -127,6 +130,10 @@ def _read_xml(data: bytes, file: str) -> tuple[dict, Lines]:
         line = error.lineno
         message = expat.ErrorString(error.code)
         raise MissionError(f"{file}:{line}: malformed XML: {message}", file=file, line=line) from None
+    except (LookupError, ValueError) as error:  # an encoding Python has no codec for, or one expat cannot use
+        line = parser.CurrentLineNumber
+        raise MissionError(f"{file}:{line}: unusable XML encoding ({error}); expected UTF-8, UTF-16, ISO-8859-1 "
+                           f"or US-ASCII", file=file, line=line) from None
     return root, lines
 
 

@@ -14,15 +14,20 @@ from swarm_evolve.errors import MissionError
 from swarm_evolve.mission import values
 from swarm_evolve.mission.checks import check_mission
 from swarm_evolve.mission.limits import check_limits
+from swarm_evolve.mission.names import check_names
 from swarm_evolve.mission.optimize import build_optimize
 from swarm_evolve.mission.schema import DEFAULT_METRIC, ENTITY, MISSION, POLICY, POSITION_LIMIT, REQUIRED, RUN, SPAWN, TEAM, Field
 from swarm_evolve.mission.spec import EntitySpec, MissionSpec, PluginSpec, PolicySpec, RunSpec, SpawnSpec, TeamSpec
 
 
 _SHOWN = 40  # characters of a user's key or value quoted in a message
+# Far past any network the engine can hold (check_limits then names the parameter count); a 400-digit size
+# would make that count too big for the float a message prints it as.
+MAX_LAYER = 10**15
 
 
 def _short(text: str) -> str:
+    text = values.printable(text)
     return text if len(text) <= _SHOWN else text[: _SHOWN - 3] + "..."
 
 
@@ -121,6 +126,8 @@ def _scalar(ctx: Context, field: Field, raw, path: tuple):
         layers = values.to_ints(raw, None, "a list of layer sizes")
         if len(layers) < 2 or min(layers) < 1:
             raise ctx.fail(path, "invalid layer sizes", "at least two positive sizes, input first")
+        if max(layers) > MAX_LAYER:
+            raise ctx.fail(path, f"layer size {_number(max(layers))} is out of range", f"sizes up to {MAX_LAYER}")
         return tuple(layers)
     if kind == "names":
         names = values.to_names(raw)
@@ -229,6 +236,7 @@ def build_spec(ctx: Context, tree) -> MissionSpec:
     if not teams:
         raise ctx.fail(("teams",), "no teams", "at least one team")
     team_names = [t.name for t in teams]
+    check_names(ctx, ("teams",), team_names, "team", fold_case=True)
     _unique(ctx, ("teams",), team_names, "team")
     for i, team in enumerate(teams):
         for k, ally in enumerate(team.allies):
@@ -247,6 +255,7 @@ def build_spec(ctx: Context, tree) -> MissionSpec:
                        for i, node in enumerate(_items(ctx, top["entities"], ("entities",)))])
     if not entities or sum(e.count for e in entities) == 0:
         raise ctx.fail(("entities",), "no agents", "at least one entity group with count > 0")
+    check_names(ctx, ("entities",), [e.name for e in entities], "entity group")
     _unique(ctx, ("entities",), [e.name for e in entities], "entity group")
 
     interactions = tuple(plugin(ctx, node, ("interactions", i), "interaction")

@@ -29,8 +29,13 @@ class Invalid(Exception):
 
 
 def _describe(raw) -> str:
-    text = f"'{raw}'" if isinstance(raw, XmlText) else f"{type(raw).__name__} {raw!r}"
+    text = f"'{printable(raw)}'" if isinstance(raw, XmlText) else f"{type(raw).__name__} {raw!r}"
     return text if len(text) <= _SHOWN else text[: _SHOWN - 3] + "..."
+
+
+def printable(text: str) -> str:
+    """`text` with lone surrogates (which no file or terminal can encode) written as \\udXXX escapes."""
+    return text.encode("utf-8", "backslashreplace").decode("utf-8")
 
 
 def _words(raw: XmlText) -> list[str]:
@@ -78,6 +83,8 @@ def to_bool(raw) -> bool:
 
 def to_str(raw) -> str:
     if isinstance(raw, str) and raw.strip():
+        if printable(raw) != raw:  # a lone surrogate: a YAML "\\ud800" escape, or an -O argument's stray byte
+            raise Invalid(f"text of whole characters, got {_describe(raw)}", "a lone surrogate")
         return str(raw.strip())
     raise Invalid(f"a non-empty string, got {_describe(raw)}")
 
