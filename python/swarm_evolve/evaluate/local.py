@@ -5,13 +5,20 @@ sides' distributions are written once into shared memory; a job then carries onl
 seeded member, (noise seed, sign). Jobs travel in chunks (evaluate/chunks.py), so a worker's rollout
 batches several episodes. A worker that dies takes its pool with it (concurrent.futures reports
 BrokenProcessPool): the pool is rebuilt and the unfinished chunks run again, so a lost episode never fails
-an iteration.
+an iteration. That holds at every moment: a worker that dies between two calls breaks the pool while no
+job is pending, and the next call's first submit finds it broken, so submitting rebuilds it too.
+
+Stopping a pool never waits on a worker without a bound. concurrent.futures' own shutdown joins every
+worker after sending each a sentinel; a worker that cannot take its sentinel (stopped, or blocked on the
+job queue's lock that a killed worker held) would keep it waiting forever. Here the workers get
+STOP_GRACE_S to leave, and whatever is still alive then is killed.
 """
 
 from __future__ import annotations
 
 import multiprocessing
 import secrets
+import time
 from collections.abc import Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -19,11 +26,13 @@ from multiprocessing import resource_tracker, shared_memory
 
 import numpy as np
 
-from swarm_evolve.evaluate import worker
+from swarm_evolve.evaluate import leftovers, worker
 from swarm_evolve.evaluate.chunks import guided_chunks
 from swarm_evolve.evaluate.context import ROLLOUT_BATCH, check_jobs, rollout
 from swarm_evolve.evaluate.jobs import Distribution, EpisodeJob, SampleResult
 from swarm_evolve.layout import Layout
+
+STOP_GRACE_S = 5.0  # an idle worker leaves within milliseconds of its sentinel
 
 
 def tracked_segment(size: int) -> shared_memory.SharedMemory:
@@ -61,7 +70,9 @@ class LocalPool:
         self.max_retries = max_retries
         self._runner = runner or rollout
         self._version = 0
+        leftovers.clean_dead()  # what pools of killed process groups left in /dev/shm
         self._shm = tracked_segment(8 * worker.board_size(self.sides))
+        self._record = leftovers.Record(self._shm.name)
         self._board = np.ndarray((worker.board_size(self.sides),), dtype=np.float64, buffer=self._shm.buf)
         self._board[:] = 0.0
         self._executor = None
@@ -73,17 +84,37 @@ class LocalPool:
             context = multiprocessing.get_context("spawn")
             self._executor = ProcessPoolExecutor(self.workers, mp_context=context, initializer=worker.init,
                                                  initargs=(self.sides, self._shm.name, self._runner))
+            self._record.semaphores(leftovers.semaphore_names(self._executor._call_queue,
+                                                              self._executor._result_queue))
         return self._executor
 
+    def _stop(self) -> None:
+        """Ends the executor and its workers, whatever state they are in, within about STOP_GRACE_S."""
+        executor, self._executor = self._executor, None
+        if executor is None:
+            return
+        # Private, and the only handles there are on the workers and the thread that joins them.
+        processes = list((executor._processes or {}).values())
+        manager = executor._executor_manager_thread
+        executor.shutdown(wait=False, cancel_futures=True)
+        deadline = time.monotonic() + STOP_GRACE_S
+        for process in processes:
+            process.join(max(0.0, deadline - time.monotonic()))
+        for process in processes:
+            if process.is_alive():
+                process.kill()
+                process.join()
+        if manager is not None:  # with every worker gone, its joins return at once
+            manager.join(STOP_GRACE_S)
+
     def close(self) -> None:
-        if self._executor is not None:
-            self._executor.shutdown(wait=True, cancel_futures=True)
-            self._executor = None
+        self._stop()
         if self._shm is not None:
             del self._board
             self._shm.close()
             self._shm.unlink()
             self._shm = None
+            self._record.remove()
 
     def __enter__(self):
         return self
@@ -115,8 +146,7 @@ class LocalPool:
         attempts = dict.fromkeys(range(len(chunks)), 0)
         pending = list(range(len(chunks)))
         while pending:
-            executor = self._start()
-            futures = {executor.submit(worker.run_chunk, self._version, chunks[c]): c for c in pending}
+            futures = self._submit(chunks, pending)
             pending = []
             broken = False
             while futures:
@@ -134,7 +164,19 @@ class LocalPool:
                                                f"times; giving up") from None
                         pending.append(c)
             if broken:
-                self._executor.shutdown(wait=True, cancel_futures=True)
-                self._executor = None
+                self._stop()
                 self.restarts += 1
         return [done_chunks[c] for c in range(len(chunks))]
+
+    def _submit(self, chunks: list[list[EpisodeJob]], pending: list[int]) -> dict:
+        """Submits the pending chunks: {future: chunk}. A pool that broke while idle (a worker died between
+        calls) refuses the first submit; it is rebuilt and every pending chunk submitted to the new one."""
+        for _ in range(self.max_retries + 1):
+            executor = self._start()
+            try:
+                return {executor.submit(worker.run_chunk, self._version, chunks[c]): c for c in pending}
+            except BrokenProcessPool:
+                self._stop()
+                self.restarts += 1
+        raise RuntimeError(f"the worker pool broke {self.max_retries + 1} times before its jobs could be sent; "
+                           f"giving up")
