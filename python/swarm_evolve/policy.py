@@ -28,6 +28,7 @@ FORMAT = "swarm-policy-1"
 _KEYS = ("params", "layers", "activation", "obs_version")
 _SMALL_BYTES = 1 << 16  # layers, activation, obs_version, metadata: a few values each
 MAX_PARAMS = 2**31 - 1  # the engine counts parameters in an int
+_TEXT_METADATA = ("mission", "mission_sha256")  # read as text by the other-mission warning (sim.py)
 
 
 class PolicyError(ValueError):
@@ -107,26 +108,25 @@ def save(path: str | Path, params, layers=DEFAULT_LAYERS, activation: str = "tan
     return path
 
 
-def load(path: str | Path) -> Policy:
+def load(path: str | Path, fits: tuple[tuple[int, ...], str] | None = None, needed_by: str = "the mission") -> Policy:
     """Reads a policy file; raises PolicyError naming the file if it is missing, damaged or incomplete.
 
     Every array's declared shape and type is checked before its data is read, so a header claiming
-    10^12 parameters or a member that inflates to gigabytes costs nothing."""
+    10^12 parameters or a member that inflates to gigabytes costs nothing. With `fits` (the layers and
+    activation the caller's mission runs), a file of another network is refused before its parameters are
+    read: a small file whose header matches its own layers may still inflate to gigabytes of parameters
+    no mission asked for."""
     path = Path(path)
     where = f"policy file {path}"
-    if not path.is_file():
-        raise PolicyError(f"{where}: no such file")
+    problem = npz.file_problem(path)
+    if problem:
+        raise PolicyError(f"{where}: {problem}")
     try:
-        declared = npz.headers(path)
-        missing = [k for k in _KEYS if k not in declared]
-        if missing:
-            raise PolicyError(f"{where}: missing {', '.join(missing)} (not a swarm policy file?)")
-        small = {k: declared[k] for k in (*_KEYS, "metadata") if k != "params" and k in declared}
-        for key, header in small.items():
-            if npz.nbytes(header) > _SMALL_BYTES:
-                raise PolicyError(f"{where}: '{key}' declares {npz.nbytes(header)} bytes; expected a few values")
-        values = npz.read(path, small)
+        declared, values = npz.read_checked(path, _KEYS, (*_KEYS[1:], "metadata"), _SMALL_BYTES)
         layers = _layers(values["layers"], where)
+        if fits is not None and (layers != tuple(fits[0]) or str(values["activation"]) != fits[1]):
+            raise PolicyError(f"{where} has layers {layer_string(layers)} {values['activation']!s} but {needed_by} "
+                              f"needs {layer_string(fits[0])} {fits[1]}")
         shape, dtype = declared["params"]
         if dtype.kind != "f":
             raise PolicyError(f"{where}: params must be floating point, got {dtype}")
@@ -136,6 +136,8 @@ def load(path: str | Path) -> Policy:
             raise PolicyError(f"{where}: {shape[0]} parameters do not fit layers {layer_string(layers)} "
                               f"({n_params(layers)} parameters)")
         params = npz.read(path, ["params"])["params"]
+    except npz.Missing as error:
+        raise PolicyError(f"{where}: {error} (not a swarm policy file?)") from None
     except npz.NpzError as error:
         raise PolicyError(f"{where}: cannot read it as a policy (.npz) file: {error}") from None
     activation = values["activation"]
@@ -153,10 +155,13 @@ def _metadata(array: np.ndarray | None, where: str) -> dict:
         return {}
     try:
         meta = json.loads(str(array.item())) if array.ndim == 0 and array.dtype.kind == "U" else None
-    except ValueError:
+    except (ValueError, RecursionError):  # RecursionError: nested deeper than the decoder's stack
         meta = None
     if not isinstance(meta, dict):
         raise PolicyError(f"{where}: metadata must be one JSON object string")
+    for key in _TEXT_METADATA:
+        if key in meta and not isinstance(meta[key], str):
+            raise PolicyError(f"{where}: metadata key '{key}' must be a string, got {type(meta[key]).__name__}")
     return meta
 
 

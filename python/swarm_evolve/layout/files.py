@@ -40,10 +40,8 @@ def save_member(path: str | Path, layout: Layout, vector) -> Path:
 def is_member_file(path: str | Path) -> bool:
     """True when `path` is an .npz whose `format` says member file (a policy file's says policy)."""
     try:
-        header = npz.headers(Path(path)).get("format")
-        if header is None or npz.nbytes(header) > _SMALL_BYTES:
-            return False
-        return str(npz.read(Path(path), ["format"])["format"]) == FORMAT
+        _, small = npz.read_checked(path, ("format",), ("format",), _SMALL_BYTES)
+        return str(small["format"]) == FORMAT
     except (npz.NpzError, OSError):
         return False
 
@@ -52,17 +50,11 @@ def load_member(path: str | Path, layout: Layout) -> np.ndarray:
     """The member vector of a file that fits `layout`; PolicyError naming the file and both layouts if not."""
     path = Path(path)
     where = f"member file {path}"
-    if not path.is_file():
-        raise PolicyError(f"{where}: no such file")
+    problem = npz.file_problem(path)
+    if problem:
+        raise PolicyError(f"{where}: {problem}")
     try:
-        declared = npz.headers(path)
-        missing = [k for k in _SMALL + ("vector",) if k not in declared]
-        if missing:
-            raise PolicyError(f"{where}: missing {', '.join(missing)} (not a swarm member file?)")
-        for key in _SMALL:
-            if npz.nbytes(declared[key]) > _SMALL_BYTES:
-                raise PolicyError(f"{where}: '{key}' declares {npz.nbytes(declared[key])} bytes; expected a few values")
-        small = npz.read(path, _SMALL)
+        declared, small = npz.read_checked(path, _SMALL + ("vector",), _SMALL, _SMALL_BYTES)
         if small["format"].ndim != 0 or str(small["format"]) != FORMAT:
             raise PolicyError(f"{where}: format {small['format']!s} is not {FORMAT}")
         names, sizes = small["blocks"], small["sizes"]
@@ -80,6 +72,8 @@ def load_member(path: str | Path, layout: Layout) -> np.ndarray:
             raise PolicyError(f"{where}: vector has shape {shape} dtype {dtype}; layout {held} needs "
                               f"({layout.size},) floats")
         vector = npz.read(path, ["vector"])["vector"].astype(np.float64)
+    except npz.Missing as error:
+        raise PolicyError(f"{where}: {error} (not a swarm member file?)") from None
     except npz.NpzError as error:
         raise PolicyError(f"{where}: cannot read it as a member (.npz) file: {error}") from None
     if not np.all(np.isfinite(vector)):

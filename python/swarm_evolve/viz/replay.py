@@ -93,13 +93,11 @@ def load_replay(path: str | Path) -> dict[str, Any]:
     The arrays' declared shapes are checked against each other and their total size against memory before
     any data is read, so a header claiming 10^12 floats or a member that inflates to gigabytes costs nothing."""
     path = Path(path)
-    if not path.is_file():
-        raise ReplayError(f"{path}: no such replay file")
+    problem = npz.file_problem(path)
+    if problem:
+        raise ReplayError(f"{path}: {'no such replay file' if problem == 'no such file' else problem}")
     try:
-        declared = npz.headers(path)
-        missing = [key for key in SCHEMA if key not in declared]
-        if missing:
-            raise ReplayError(f"{path}: missing key(s) {', '.join(repr(k) for k in missing)}")
+        declared, _ = npz.read_checked(path, SCHEMA, (), 0)
         dims: dict[str, tuple[int, str]] = {}
         for key, (_, shape) in SCHEMA.items():
             _check_shape(_Declared(declared[key][0]), key, shape, dims, str(path))
@@ -108,6 +106,8 @@ def load_replay(path: str | Path) -> dict[str, Any]:
             raise ReplayError(f"{path}: its arrays declare {size / 2**30:.1f} GiB; expected at most "
                               f"{MAX_BYTES / 2**30:.1f} GiB (half this machine's memory)")
         data = npz.read(path, [*SCHEMA, *(key for key in OPTIONAL if key in declared)])
+    except npz.Missing as error:
+        raise ReplayError(f"{path}: missing key(s) {', '.join(repr(k) for k in error.keys)}") from None
     except npz.NpzError as error:
         raise ReplayError(f"{path}: not a readable replay (.npz archive): {error}") from None
     return validate_replay(data, source=str(path))
