@@ -230,6 +230,7 @@ py::dict summary(const Model& m, const Data& d) {
   out["sim_time"] = d.time;
   out["teams"] = stats_as_python(m, d);
   out["groups"] = group_stats_as_python(m, d);
+  out["spawn_crowded"] = d.spawn_crowded;
   return out;
 }
 

@@ -16,6 +16,7 @@ from swarm_evolve import _core
 from swarm_evolve import policy as policy_files
 from swarm_evolve.errors import MissionError
 from swarm_evolve.mission import MissionSpec, load_mission
+from swarm_evolve.mission.limits import check_recording
 from swarm_evolve.replay import build_replay, save_replay
 
 STAT_NAMES = _core.STAT_NAMES  # score, then counts: the engine's TeamStats is the one list of them
@@ -170,8 +171,8 @@ class Simulator:
         return key
 
     def _fit(self, key, info: PolicyInfo, value):
-        if isinstance(value, (str, Path)):
-            value = policy_files.load(value)
+        if isinstance(value, (str, Path)):  # its layers checked before its parameters are read
+            value = policy_files.load(value, (info.layers, info.activation), f"mission policy '{info.name}'")
         if isinstance(value, policy_files.Policy):
             what = value.describe()
             if value.layers != info.layers or value.activation != info.activation:
@@ -190,6 +191,16 @@ class Simulator:
                 f"parameters for '{key}' have shape {params.shape} but mission policy '{info.name}' "
                 f"({info.shape}) needs {info.n_params}")
         return params
+
+    def _warn_crowded(self, seed: int, crowded: list[int]) -> None:
+        """The volume check (mission/checks.py) bounds how many agents min_spacing apart fit a spawn box; below
+        that bound random draws can still fail to find room for some, and they keep a too-close spawn: say so."""
+        for entity, count in zip(self.mission.entities, crowded):
+            if count:
+                warnings.warn(f"mission {self.mission.name}, seed {seed}: entity group {entity.name}: {count} of "
+                              f"{entity.count} agents spawned closer than min_spacing {entity.min_spacing:g} m to "
+                              f"another (reset's draws found no free place); a larger spawn box, fewer "
+                              f"agents or a smaller min_spacing", stacklevel=3)
 
     def _warn_other_mission(self, policy: policy_files.Policy) -> None:
         """A policy runs on any mission its shape fits, but one trained elsewhere may fly badly: say so."""
@@ -217,6 +228,8 @@ class Simulator:
         """
         params = self.resolve_policies(policies)
         seed = self._seed(seed)
+        if record:
+            check_recording(self.mission)
         self._data.reset_policies()
         for name, values in params.items():
             self._data.set_policy(name, values)
@@ -238,6 +251,8 @@ class Simulator:
         if gains is not None and len(gains) != len(seeds):
             raise ValueError(f"{len(gains)} gain mappings for {len(seeds)} seeds")
         seeds = [self._seed(s) for s in seeds]
+        if record:
+            check_recording(self.mission, len(seeds))
         resolved = [self.resolve_policies(member) for member in members]
         if self._batch is None:
             self._batch = _core.Rollout(self._model)
@@ -266,6 +281,7 @@ class Simulator:
         return seed
 
     def _result(self, seed: int, raw: dict, wall: float) -> EpisodeResult:
+        self._warn_crowded(seed, raw.get("spawn_crowded", ()))  # run and rollout report it; Episode does not
         teams = {name: TeamResult(**{k: stats[k] for k in STAT_NAMES}) for name, stats in raw["teams"].items()}
         groups = {name: TeamResult(**{k: stats[k] for k in STAT_NAMES}) for name, stats in raw["groups"].items()}
         replay = None

@@ -130,6 +130,9 @@ struct Data {
   std::vector<Event> events;   // this step's events; capacity reserved by make_data
   std::vector<TeamStats> stats;  // (n_team) running totals
   std::vector<TeamStats> group_stats;  // (n_group) the same totals per entity group
+  // (n_group) agents whose spawn kept a draw closer than the group's min_spacing to an earlier agent: the
+  // box had room by volume (mission/checks.py) but no free place turned up in the draws reset makes.
+  std::vector<int> spawn_crowded;
   int next_entry = 0;  // spawn waves: the first row of model.entry_order not yet entered
   SweepOrder sweep;                // the mid-air broadphase's order, kept from step to step
   bool profile = false;            // accumulate stage_seconds in step()

@@ -19,13 +19,15 @@ void step_observe(const Model& model, Data& data);
 void step_advance(const Model& model, Data& data);
 void step(const Model& model, Data& data);
 
-// Collects the trajectory and events of one episode for replays. Buffers grow only while recording.
+// Collects the trajectory and events of one episode for replays. Buffers grow only while recording, as
+// the episode runs: reserving every frame of run.duration up front asked for memory an episode that
+// ends early never uses, and failed at once (bad_alloc) for a long one. Python refuses a recording whose
+// full length would pass its limit before the run (mission/limits.py, check_recording).
 struct Recorder {
   std::vector<double> t;
   std::vector<double> pos, vel, att;  // (T x n x 3) flattened
   std::vector<uint8_t> alive;         // (T x n)
   std::vector<Event> events;
-  void reserve(const Model& model);
   void capture(const Model& model, const Data& data);
 };
 

@@ -31,6 +31,7 @@ Data make_data(const Model& m) {
   d.events.reserve(4 * static_cast<size_t>(n) + 16);
   d.stats.assign(m.teams.size(), TeamStats{});
   d.group_stats.assign(m.groups.size(), TeamStats{});
+  d.spawn_crowded.assign(m.groups.size(), 0);
   d.sweep.order.assign(n, 0);
   d.sweep.lo.assign(n, 0.0);
   d.sweep.hi.assign(n, 0.0);

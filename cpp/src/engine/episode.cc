@@ -6,16 +6,6 @@
 
 namespace swarm {
 
-void Recorder::reserve(const Model& m) {
-  const size_t frames = static_cast<size_t>(m.max_steps) + 1;
-  const size_t n = static_cast<size_t>(m.n_agent);
-  t.reserve(frames);
-  pos.reserve(frames * n * 3);
-  vel.reserve(frames * n * 3);
-  att.reserve(frames * n * 3);
-  alive.reserve(frames * n);
-}
-
 void Recorder::capture(const Model& m, const Data& d) {
   t.push_back(d.time);
   pos.insert(pos.end(), d.pos.data(), d.pos.data() + 3 * m.n_agent);
@@ -27,10 +17,7 @@ void Recorder::capture(const Model& m, const Data& d) {
 
 void run_episode(const Model& m, Data& d, uint64_t seed, Recorder* recorder) {
   reset(m, d, seed);
-  if (recorder) {
-    recorder->reserve(m);
-    recorder->capture(m, d);
-  }
+  if (recorder) recorder->capture(m, d);
   while (!d.done) {
     step(m, d);
     if (recorder) recorder->capture(m, d);
@@ -48,10 +35,7 @@ void rollout(const Model& m, Data* const* episodes, const uint64_t* seeds, int c
   auto recorder = [&](int e) { return recorders ? recorders[e] : nullptr; };
   for (int e = 0; e < count; ++e) {
     reset(m, *episodes[e], seeds[e]);
-    if (Recorder* r = recorder(e)) {
-      r->reserve(m);
-      r->capture(m, *episodes[e]);
-    }
+    if (Recorder* r = recorder(e)) r->capture(m, *episodes[e]);
   }
   // Episodes that end drop out of the batch; the rest keep stepping. `active` holds them in order, so
   // the network's columns come in the same episode order at every step.

@@ -60,14 +60,17 @@ class SpawnGrid {
   std::unordered_map<uint64_t, std::vector<int>> cells_;
 };
 
-void spawn(const Group& g, Data& d, int row, const SpawnGrid* grid) {
+// Draws row's spawn pose; false when every draw was closer than the spacing (the last one is kept).
+bool spawn(const Group& g, Data& d, int row, const SpawnGrid* grid) {
   Rng& rng = d.agent_rng[row];
-  for (int attempt = 0; attempt < kSpawnTries; ++attempt) {
+  bool spaced = false;
+  for (int attempt = 0; attempt < kSpawnTries && !spaced; ++attempt) {
     for (int k = 0; k < 3; ++k) d.pos(k, row) = rng.uniform(g.spawn_lo[k], g.spawn_hi[k]);
-    if (!grid || !grid->too_close(d, row, g.min_spacing)) break;  // no spacing: the first draw stands
+    spaced = !grid || !grid->too_close(d, row, g.min_spacing);  // no spacing: the first draw stands
   }
   d.att.col(row) << 0.0, 0.0, g.heading;
   d.vel.col(row) << g.speed * std::cos(g.heading), g.speed * std::sin(g.heading), 0.0;
+  return spaced;
 }
 
 // The largest coordinate magnitude any spawn box allows.
@@ -88,6 +91,7 @@ void reset(const Model& m, Data& d, uint64_t seed) {
   d.events.clear();
   for (auto& s : d.stats) s = TeamStats{};
   for (auto& s : d.group_stats) s = TeamStats{};
+  std::fill(d.spawn_crowded.begin(), d.spawn_crowded.end(), 0);
   d.next_entry = 0;
   d.motion_state.setZero();
   d.controller_state.setZero();
@@ -105,7 +109,7 @@ void reset(const Model& m, Data& d, uint64_t seed) {
       d.agent_rng[i].seed(stream_key(seed, kAgentStream, gi, i - g.begin));
       d.alive[i] = m.enter_step[i] == 0;  // a later wave is drawn now and waits, not alive, for its step
       d.failed[i] = 0;
-      spawn(g, d, i, grid.get());
+      if (!spawn(g, d, i, grid.get())) ++d.spawn_crowded[gi];
       if (grid) grid->add(d, i);
       g.motion->reset(m, d, i);
       const GroupPlugins& plugins = d.plugins[gi];

@@ -144,6 +144,10 @@ void query_grid(const TeamGrid& g, const Eigen::Vector3d& q, int exclude, double
     }
     for (int s = g.start[c]; s < g.start[c + 1]; ++s) {
       const int j = g.items[s];
+      // A cell's rows ascend: once the k-th best is at distance 0 with a lower row, nothing later in the
+      // cell can go before it. Without this, agents at one point made every query scan them all, and
+      // the step quadratic (80,000 coincident agents: 36 s); the result is the full scan's.
+      if (best.count == k && best.d2[k - 1] == 0.0 && j > best.idx[k - 1]) break;
       if (j == exclude) continue;
       const double d2 = distance2(g, s, q);
       if (d2 <= range2) offer(best, k, j, d2);

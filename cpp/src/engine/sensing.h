@@ -4,6 +4,7 @@
 // visits a bounded number of cells, so sensing every agent costs O(n) per step, not O(n^2).
 #pragma once
 
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Core>
@@ -68,7 +69,10 @@ void nearest_in_pack(const TeamGrid& g, const Eigen::Matrix3Xd& pos, const int* 
                      Neighbours* best);
 
 // Calls fn(j, d2) for every agent j of `grid` within `range` of q (3-D distance, d2 its square), in cell
-// order. Visits only the cells overlapping the square of half-width `range` around q.
+// order, each cell's rows ascending. Visits only the cells overlapping the square of half-width `range`
+// around q. An fn that returns bool returns true when no later row of the current cell can matter to
+// it (a nearest-neighbour search whose best is at distance 0 with a lower row): the rest of the cell
+// is skipped, so agents crowded at one point cost a few visits, not all of them.
 template <typename Fn>
 void for_each_within(const TeamGrid& g, const Eigen::Vector3d& q, double range, Fn&& fn) {
   if (g.n_items == 0) return;
@@ -84,7 +88,12 @@ void for_each_within(const TeamGrid& g, const Eigen::Vector3d& q, double range, 
       const int c = iy * g.nx + ix;
       for (int s = g.start[c]; s < g.start[c + 1]; ++s) {
         const double d2 = distance2(g, s, q);
-        if (d2 <= range2) fn(g.items[s], d2);
+        if (d2 > range2) continue;
+        if constexpr (std::is_same_v<decltype(fn(0, 0.0)), bool>) {
+          if (fn(g.items[s], d2)) break;
+        } else {
+          fn(g.items[s], d2);
+        }
       }
     }
   }

@@ -11,6 +11,7 @@ import math
 import os
 
 from swarm_evolve import _core
+from swarm_evolve.errors import MissionError
 from swarm_evolve.policy import N_OUTPUTS, OBS_SIZE, n_params
 
 MAX_TEAMS = _core.MAX_TEAMS  # the engine's fixed-size per-team scratch arrays
@@ -23,6 +24,9 @@ DEFAULT_POLICY_LAYERS = (OBS_SIZE, *_core.DEFAULT_POLICY_HIDDEN, N_OUTPUTS)  # t
 # (initial, current, the caller's float64 copy) and one activation column per layer and agent.
 AGENT_BYTES = 16 * 1024
 PARAM_COPIES_BYTES = 4 * 4
+# One recorded frame per agent: position, velocity and attitude (three doubles each) and alive (a byte);
+# the engine's recorder holds them, and its Python copy doubles them while the replay is built.
+FRAME_AGENT_BYTES = 9 * 8 + 1
 
 
 def physical_memory() -> int | None:
@@ -34,6 +38,29 @@ def physical_memory() -> int | None:
 
 def _gib(n: float) -> str:
     return f"{n / 2**30:.1f} GiB"
+
+
+def recording_limit(memory: int | None = None) -> int | None:
+    """The most bytes a recording may take: half this machine's memory, also the most a replay file may
+    declare for swarm-replay to read it back (viz/replay.py)."""
+    memory = physical_memory() if memory is None else memory
+    return None if memory is None else memory // 2
+
+
+def check_recording(spec, episodes: int = 1, memory: int | None = None) -> None:
+    """Raises MissionError, before any episode runs, when recording `episodes` full-length episodes of `spec`
+    would pass recording_limit(): the recorder grows as an episode runs, so the failure would otherwise
+    come after minutes of running, or as a bare bad_alloc."""
+    limit = recording_limit(memory)
+    frames = math.ceil(spec.run.duration / spec.run.dt - 1e-9) + 1
+    size = episodes * frames * (spec.n_agents * FRAME_AGENT_BYTES + 8)
+    if limit is not None and size > limit:
+        many = f"{episodes} episodes of " if episodes > 1 else ""
+        where = spec.source or f"mission {spec.name}"
+        raise MissionError(f"{where}: run.duration: recording {many}{spec.run.duration:g} s at dt "
+                           f"{spec.run.dt:g} s of {spec.n_agents} agents would take {_gib(size)} ({frames:.3g} "
+                           f"frames); expected at most {_gib(limit)}, half this machine's memory: a shorter "
+                           f"run.duration, fewer agents or no recording", file=spec.source, key="run.duration")
 
 
 def check_limits(ctx, spec, memory: int | None = None) -> None:

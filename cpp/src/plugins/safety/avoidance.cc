@@ -67,6 +67,7 @@ class Avoidance final : public Safety {
     for (const TeamGrid& grid : d.grids) {
       for_each_within(grid, d.pos.col(i), avoid_distance_, [&](int j, double d2) {
         if (j != i && (best < 0 || goes_before(d2, j, best2, best))) best = j, best2 = d2;
+        return best >= 0 && best2 == 0.0 && best <= j;  // the cell's later rows are higher: none goes before
       });
     }
     return best;
