@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import stat
 import sys
 from collections.abc import Callable
 
@@ -25,6 +26,17 @@ DISTRIBUTION = "swarm-evolve"  # the name pip knows; the import name is `swarm_e
 
 class UserError(Exception):
     """A problem with the command's input that the user can fix."""
+
+
+def check_input_file(path: str, flag: str) -> None:
+    """Refuses an input that is not a regular file before anything opens it: reading a pipe or a device
+    blocks until a writer comes, or never ends."""
+    try:
+        mode = os.stat(path).st_mode
+    except OSError as error:
+        raise UserError(f"{flag} {path}: {error.strerror}") from None
+    if not stat.S_ISREG(mode):
+        raise UserError(f"{flag} {path}: not a regular file (a folder, pipe or device); expected a file")
 
 
 def stop_on_sigterm() -> None:
@@ -54,3 +66,8 @@ def guarded(body: Callable[[], int]) -> int:
         # The reader (e.g. `| head`) went away; say nothing more and exit quietly.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
+    except OSError as error:  # the system refused a file: a full disk, a read-only folder, a name too long
+        if error.filename is None:
+            raise
+        print(f"error: {error.filename}: {error.strerror or error}", file=sys.stderr)
+        return USAGE_ERROR

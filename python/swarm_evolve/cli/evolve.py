@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from swarm_evolve.cli.common import UserError, add_version, guarded, stop_on_sigterm
+from swarm_evolve.cli.common import UserError, add_version, check_input_file, guarded, stop_on_sigterm
 
 _KEYS = ("algo", "iterations", "population", "sigma", "lr", "workers", "out", "seed", "episodes_per_sample",
          "test_every", "test_episodes", "policy", "team", "init", "backend", "address", "deadline")
@@ -110,6 +110,38 @@ def _options(items: list[str]) -> dict:
 
 
 _COEVOLVE_KEYS = ("coevolve", "pool_prob", "pool_every", "pool_size", "pool_sampling")
+_CONFIG_BYTES = 1 << 20  # a config is a few lines of settings
+# The most each integer setting may be, checked before anything is written to the run folder: a seed is
+# an unsigned 64-bit engine seed, and a population or an episode count past these is no run that ends
+# (10^20 samples failed in the first ask, leaving a run folder that could neither resume nor start again).
+_INT_LIMITS = {"seed": 2**64 - 1, "population": 10**7, "iterations": 10**9, "episodes_per_sample": 10**6,
+               "test_episodes": 10**6, "test_every": 10**9, "workers": 10**5}
+
+
+def _config_file(path: str, read_yaml) -> dict:
+    """--config's settings; what is not a small regular UTF-8 text file is refused before YAML reads it."""
+    check_input_file(path, "--config")
+    with open(path, "rb") as f:
+        data = f.read(_CONFIG_BYTES + 1)
+    if len(data) > _CONFIG_BYTES:
+        raise UserError(f"--config {path}: larger than {_CONFIG_BYTES // 2**20} MiB; expected a YAML file of settings")
+    try:
+        data.decode("utf-8")
+    except UnicodeDecodeError as error:
+        raise UserError(f"--config {path}: byte 0x{data[error.start]:02x} at offset {error.start} is not UTF-8 "
+                        f"text; expected a YAML file of settings") from None
+    try:
+        return read_yaml(path)
+    except RecursionError:
+        raise UserError(f"--config {path}: nested too deep; expected a mapping of settings") from None
+
+
+def _check_sizes(values: dict, source: str) -> None:
+    for key, most in _INT_LIMITS.items():
+        value = values.get(key)
+        if isinstance(value, int) and not isinstance(value, bool) and value > most:
+            shown = f"{len(str(value))}-digit integer" if value >= 10**15 else str(value)
+            raise UserError(f"{source}: {key}: {shown} is out of range; expected at most {most}")
 
 
 def _coevolve(config, pool_values: dict, args) -> int:
@@ -139,7 +171,7 @@ def train_main(argv: list[str]) -> int:
 
         stop_on_sigterm()
         try:
-            values = read_yaml(args.config) if args.config else {}
+            values = _config_file(args.config, read_yaml) if args.config else {}
         except ConfigError as error:
             raise UserError(str(error)) from None
         if args.mission:
@@ -157,6 +189,7 @@ def train_main(argv: list[str]) -> int:
             if getattr(args, key) is not None:
                 values[key] = getattr(args, key)
         coevolve = {key: values.pop(key) for key in _COEVOLVE_KEYS if key in values}
+        _check_sizes(values, args.config or "swarm-evolve")
         try:
             if args.resume and values.get("out"):
                 values = resume_values(values, values["out"])

@@ -8,7 +8,7 @@ import os
 import sys
 from pathlib import Path
 
-from swarm_evolve.cli.common import UserError, add_version, guarded
+from swarm_evolve.cli.common import UserError, add_version, check_input_file, guarded
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -151,6 +151,8 @@ def policy_args(items: list[str]) -> tuple[dict, str]:
 
     out, member = {}, ""
     for item in items:
+        if "=" not in item and os.path.lexists(item):
+            check_input_file(item, "--policy")  # a pipe would block the archive reader
         if "=" not in item and is_member_file(item):
             if member:
                 raise UserError(f"--policy given two member files ({member}, {item}); a member is the whole layout")

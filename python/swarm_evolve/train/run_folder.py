@@ -8,6 +8,7 @@ checkpoint, so every start rewrites them from the rows it keeps (`MetricsLog.tru
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import json
@@ -46,14 +47,27 @@ def remove_temp_files(folder: Path) -> None:
             path.unlink()
 
 
+@contextlib.contextmanager
+def naming(path: Path):
+    """A write's OSError (a full disk, a read-only folder) names `path`: write() and fsync() raise it with
+    no file name, and the command line's one-line error says which file could not be written."""
+    try:
+        yield
+    except OSError as error:
+        if error.filename is not None or error.errno is None:
+            raise
+        raise OSError(error.errno, error.strerror, str(path)) from None
+
+
 def atomic_write(path: Path, write) -> None:
     """Calls write(file object) on a temporary file, fsyncs it, then renames it to `path`."""
     tmp = temp_name(path)
-    with open(tmp, "wb") as f:
-        write(f)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    with naming(path):
+        with open(tmp, "wb") as f:
+            write(f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
 
 
 def atomic_text(path: Path, text: str) -> None:
@@ -91,10 +105,10 @@ class MetricsLog:
         self._rewrite_csv(rows)
 
     def append(self, row: dict) -> None:
-        with open(self.jsonl, "a") as f:
+        with naming(self.jsonl), open(self.jsonl, "a") as f:
             f.write(json.dumps(row) + "\n")
         new = not self.csv.exists()
-        with open(self.csv, "a", newline="") as f:
+        with naming(self.csv), open(self.csv, "a", newline="") as f:
             writer = csv.DictWriter(f, self.columns)
             if new:
                 writer.writeheader()
