@@ -1,7 +1,10 @@
 """Hostile inputs from the shipped files, and a sandbox that runs one case within a time and memory limit.
 
 Mutants cover the classes of issue #18: byte flips, truncation, deletions, huge and non-finite numbers,
-wrong types, deep nesting, aliases and encodings. Case i of seed s is the same on every machine.
+wrong types, deep nesting, aliases and encodings; and those of issue #33: XML encodings without a codec,
+names that are no file name or hold a lone surrogate, integers of hundreds of digits, shared YAML
+sections, hostile zip members, and inputs that are no regular file (special_files). Case i of seed s is
+the same on every machine.
 
 A case runs in a forked child (so a hang, a crash or an allocation past the limit cannot take the test
 down) and ends as "ok" (a clean run), "error" (one line naming the file; exit 2 at the CLI) or a failure
@@ -113,7 +116,57 @@ def _encoding(rng, data, suffix):
     return data[:i] + junk + data[i:], f"inserted {junk!r}"
 
 
-_MUTATIONS = (_flip, _truncate, _delete, _number, _number, _wrong_type, _nest, _alias_bomb, _encoding)
+_NAME = re.compile(rb"(name|team)(=\"|: )([A-Za-z_][A-Za-z0-9_.]*)")
+_HOSTILE_NAMES = [b"../../x", b"/abs/path", b"blue/", b"..", b".hidden", b"-x", b"a b", b"x" * 300, b"Blue",
+                  b"\\ud800", b"\xed\xa0\x80", b"caf\xc3\xa9"]
+
+
+def _hostile_encoding(rng, data, suffix):
+    """Issue #33: an XML encoding Python has no codec for, or one expat cannot use."""
+    if suffix != ".xml":
+        return _encoding(rng, data, suffix)
+    body = re.sub(rb"^<\?xml[^>]*\?>", b"", data)
+    name = rng.choice([b"EBCDIC-NOPE", b"x-unknown", b"UTF-32", b"UTF-7", b"cp037", b"\xff\xfe"])
+    return b'<?xml version="1.0" encoding="' + name + b'"?>' + body, f"XML encoding {name!r}"
+
+
+def _hostile_name(rng, data, suffix):
+    """Issue #33: a team, group or policy name that is no file name, too long, or a lone surrogate (written
+    as a YAML escape, or as the bytes a UTF-8 encoder would refuse)."""
+    spans = [m.span(3) for m in _NAME.finditer(data)]
+    if not spans:
+        return _flip(rng, data)
+    i, j = rng.choice(spans)
+    name = rng.choice(_HOSTILE_NAMES)
+    if name == b"\\ud800" and suffix != ".xml":
+        name = b'"m\\ud800"'
+    return data[:i] + name + data[j:], f"name -> {name[:20]!r}"
+
+
+def _huge_integer(rng, data, suffix):
+    """Issue #33: integers of hundreds of digits where counts, layer sizes and seeds go."""
+    spans = [m.span() for m in re.finditer(rb"(?<![.\d])\d+(?![.\de])", data)]
+    i, j = rng.choice(spans)
+    digits = rng.choice([20, 401, 4299, 5000])
+    return data[:i] + b"9" * digits + data[j:], f"{digits}-digit integer"
+
+
+def _alias(rng, data, suffix):
+    """Issue #33: a YAML anchor on one section and an alias to it in another, so the two share a node."""
+    if suffix == ".xml":
+        return _alias_bomb(rng, data, suffix)
+    spawns = [m.start() for m in re.finditer(rb"\n  spawn:", data)]
+    if len(spawns) < 2:
+        return _alias_bomb(rng, data, suffix)
+    first, second = spawns[0] + len(b"\n  spawn:"), spawns[1] + len(b"\n  spawn:")
+    end = data.index(b"\n  motion:", second)
+    return (data[:first] + b" &box" + data[first:second] + b" *box" + data[end:],
+            "entity 1's spawn aliases entity 0's")
+
+
+_MUTATIONS = (_flip, _truncate, _delete, _number, _number, _wrong_type, _nest, _alias_bomb, _encoding,
+              _hostile_encoding, _hostile_name, _huge_integer, _alias)
+_WITH_SUFFIX = (_nest, _alias_bomb, _encoding, _hostile_encoding, _hostile_name, _huge_integer, _alias)
 
 
 def mission_mutants(seed: int, cases: int):
@@ -122,7 +175,7 @@ def mission_mutants(seed: int, cases: int):
         source = rng.choice(MISSIONS)
         mutate = _MUTATIONS[case % len(_MUTATIONS)]
         data = source.read_bytes()
-        if mutate in (_nest, _alias_bomb, _encoding):
+        if mutate in _WITH_SUFFIX:
             data, how = mutate(rng, data, source.suffix)
         else:
             data, how = mutate(rng, data)
@@ -247,8 +300,54 @@ def policy_mutants(seed: int, cases: int):
         ("a member inflating to 200 MB", _npz_bytes({**good, "params": np.zeros(50_000_000, np.float32)}, True)),
         ("object array", b"PK" + b"\0" * 30),
         ("activation as a number", _npz_bytes({**good, "activation": np.float64(1.0)})),
+        # issue #33: zip members that are encrypted, damaged LZMA, or smaller than their headers declare;
+        # metadata nested past the decoder's stack, or with a number where the mission hash goes
+        ("an encrypted member", _encrypted(_npz_bytes(good))),
+        ("a damaged LZMA member", _damaged_lzma(good)),
+        ("a member smaller than its header", _claim_shape(_npz_bytes(good), random.Random(1))[0]),
+        ("metadata nested 8,000 deep", _npz_bytes({**good, "metadata": np.str_("[" * 8000 + "]" * 8000)})),
+        ("a number as the mission hash", _npz_bytes({**good, "metadata": np.str_('{"mission_sha256": 5}')})),
     ]
     return _file_mutants(seed, cases, [("policy", _npz_bytes(good))], specials)
+
+
+def _encrypted(data: bytes) -> bytes:
+    """The archive with every member flagged encrypted, in its local and its central header."""
+    out = bytearray(data)
+    for signature, flag_at in ((b"PK\x03\x04", 6), (b"PK\x01\x02", 8)):
+        start = 0
+        while (start := out.find(signature, start)) >= 0:
+            out[start + flag_at] |= 0x01
+            start += 4
+    return bytes(out)
+
+
+def _damaged_lzma(arrays: dict) -> bytes:
+    import zipfile
+
+    import numpy as np
+
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", compression=zipfile.ZIP_LZMA) as archive:
+        for key, value in arrays.items():
+            member = io.BytesIO()
+            np.save(member, value)
+            archive.writestr(f"{key}.npy", member.getvalue())
+    out = bytearray(buffer.getvalue())
+    start = out.index(b"params.npy") + 50
+    out[start : start + 64] = bytes(64)
+    return bytes(out)
+
+
+def special_files(folder: Path) -> list[tuple[str, Path]]:
+    """Issue #33: inputs that are no regular file (a reader would block on a pipe or never end on a device)
+    and names the system refuses, each beside what it is."""
+    pipe = folder / "pipe.npz"
+    if not pipe.exists():
+        os.mkfifo(pipe)
+    (folder / "folder.yaml").mkdir(exist_ok=True)
+    return [("a pipe", pipe), ("a folder", folder / "folder.yaml"), ("a device", Path("/dev/zero")),
+            ("a name over 255 bytes", folder / ("n" * 300 + ".yaml"))]
 
 
 def load_policy(path: Path) -> tuple[str, str]:

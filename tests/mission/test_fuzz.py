@@ -5,7 +5,7 @@ Longer runs: benchmarks/fuzz.py --cases N."""
 import re
 from collections import Counter
 
-from tests.fuzzing import check_error_line, load_and_run, mission_mutants, run_sandboxed, warm
+from tests.fuzzing import check_error_line, load_and_run, mission_mutants, run_sandboxed, special_files, warm
 
 SEED = 18
 CASES = 500
@@ -27,3 +27,11 @@ def test_mission_mutants_end_in_a_clean_run_or_one_error_line(tmp_path):
     assert not failures, f"{len(failures)} of {CASES} cases failed:\n" + "\n".join(failures[:20])
     # Both ends are reached, or the mutants test nothing; most errors can and do name their line.
     assert outcomes["ok"] > 10 and outcomes["error with a line"] > 2 * outcomes["error"], outcomes
+
+
+def test_mission_inputs_that_are_no_regular_file_give_one_error_line(tmp_path):
+    """A pipe, a folder, a device or a name over 255 bytes (issue #33 §5, §6): one line, never a hang."""
+    warm()
+    for what, path in special_files(tmp_path):
+        outcome, text = run_sandboxed(lambda: load_and_run(path))
+        assert outcome == "error" and check_error_line(text, str(path)) is None, f"{what}: {outcome} {text}"

@@ -69,7 +69,8 @@ def apply_overrides(tree: dict, overrides: list[str], file: str) -> dict[tuple, 
                 if not last and key not in node:
                     node[key] = {}
             else:
-                raise MissionError(f"{file}: override -O {text}: {printable('.'.join(segments[:depth]))} is a value, not a section",
+                section = printable(".".join(segments[:depth]))
+                raise MissionError(f"{file}: override -O {text}: {section} is a value, not a section",
                                    file=file, key=walked)
             path += (key,)
             if last:
