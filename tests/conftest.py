@@ -51,12 +51,40 @@ def write_mission(tmp_path):
     return write
 
 
+def loopback_only_network() -> bool:
+    """Moves this process into a network namespace of its own, holding only the loopback interface (up).
+    Ray listens on every interface whatever its node address (checked with Ray 2.61: the GCS server and the
+    raylet on *, an agent on the Ethernet address), and nothing in it authenticates by default; in the
+    namespace no other machine can reach it. False where the namespace cannot be made (not Linux, or
+    without the capability): then the cluster runs on the host's network, on its loopback node address."""
+    import ctypes
+    import fcntl
+    import socket
+    import struct
+    import sys
+
+    if not sys.platform.startswith("linux"):
+        return False
+    clone_newnet, siocgifflags, siocsifflags, iff_up = 0x40000000, 0x8913, 0x8914, 0x1
+    if ctypes.CDLL(None, use_errno=True).unshare(clone_newnet) != 0:
+        return False
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:  # a new namespace's loopback starts down
+        flags = struct.unpack("16sh", fcntl.ioctl(s, siocgifflags, struct.pack("16sh", b"lo", 0)))[1]
+        fcntl.ioctl(s, siocsifflags, struct.pack("16sh", b"lo", flags | iff_up))
+    return True
+
+
 @pytest.fixture(scope="session")
 def ray_cluster():
-    """One local Ray instance for the whole session (starting one costs seconds), on the loopback address
-    and two CPUs. Actors import test runners (tests.train.crashing_runner) by name, so they get the
-    repository on their path; the instance's processes inherit this environment."""
+    """One local Ray instance for the whole session (starting one costs seconds), on two CPUs, in a network
+    namespace of loopback only (loopback_only_network) where this machine allows one. Actors import test
+    runners (tests.train.crashing_runner) by name, so they get the repository on their path; the
+    instance's processes inherit this environment."""
     ray = pytest.importorskip("ray")
+    if not loopback_only_network():
+        import warnings
+
+        warnings.warn("no network namespace for the test Ray cluster: it listens on this machine's interfaces")
     path = os.pathsep.join(p for p in (str(REPO), os.environ.get("PYTHONPATH")) if p)
     ray.init(num_cpus=2, _node_ip_address="127.0.0.1", include_dashboard=False, logging_level="ERROR",
              object_store_memory=100 * 2**20, runtime_env={"env_vars": {"PYTHONPATH": path}})

@@ -52,6 +52,14 @@ def reference(sides, distribution):
         return scores(pool.evaluate(jobs(6, 10), {"blue": distribution}))
 
 
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="network namespaces are Linux's")
+def test_the_test_cluster_sees_no_network_but_the_loopback(ray_cluster):
+    import socket
+
+    assert [name for _, name in socket.if_nameindex()] == ["lo"]
+    assert ray_cluster.get(ray_cluster.remote(lambda: [n for _, n in socket.if_nameindex()]).remote()) == ["lo"]
+
+
 def test_chunks_hold_10_to_50_episodes_and_shrink_towards_the_end():
     for n, episodes, actors in ((300, 1, 2), (300, 1, 16), (300, 4, 2), (7, 2, 2)):
         chunks = chunk_jobs(jobs(n, episodes), actors)
