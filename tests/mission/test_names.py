@@ -40,6 +40,12 @@ def test_a_group_name_that_is_not_a_file_name_is_refused():
     assert "override -O entities.0.name=../g: entities[0].name: entity group name '../g' cannot be a file name" in message
 
 
+def test_a_default_group_name_of_a_long_team_name_loads():
+    spec = swarm_evolve.load_mission(MISSIONS / "base_attack_small.yaml", ["teams.0.name=" + "x" * 64,
+                                                                        "entities.0.team=" + "x" * 64])
+    assert spec.entities[0].name == "x" * 64 + ".0"
+
+
 @pytest.mark.parametrize("name", ["blue", "Red_2", "team-a", "a.b", "_x", "9lives", "x" * 64])
 def test_plain_names_load(name):
     spec = swarm_evolve.load_mission(MISSIONS / "base_attack_small.yaml",

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from swarm_evolve.cli.common import UserError, add_version, check_input_file, guarded, stop_on_sigterm
@@ -120,6 +121,8 @@ _INT_LIMITS = {"seed": 2**64 - 1, "population": 10**7, "iterations": 10**9, "epi
 
 def _config_file(path: str, read_yaml) -> dict:
     """--config's settings; what is not a small regular UTF-8 text file is refused before YAML reads it."""
+    if not os.path.lexists(path):
+        return read_yaml(path)  # which says it cannot read the file
     check_input_file(path, "--config")
     with open(path, "rb") as f:
         data = f.read(_CONFIG_BYTES + 1)

@@ -21,6 +21,8 @@ def check_names(ctx, path: tuple, names: list[str], what: str, fold_case: bool =
     at the first that equals an earlier one but for case."""
     folded: dict[str, str] = {}
     for i, name in enumerate(names):
+        if not name:  # not given: the default (an entity group's <team>.<k>) is built from checked names
+            continue
         if not _NAME.fullmatch(name):
             raise ctx.fail(path + (i, "name"), f"{what} name {name!r} cannot be a file name", ALLOWED)
         if fold_case:

@@ -251,11 +251,12 @@ def build_spec(ctx: Context, tree) -> MissionSpec:
     policy_names = [p.name for p in policies]
     _unique(ctx, ("policies",), policy_names, "policy")
 
-    entities = _named([_entity(ctx, node, ("entities", i), team_names, policy_names)
-                       for i, node in enumerate(_items(ctx, top["entities"], ("entities",)))])
+    given = [_entity(ctx, node, ("entities", i), team_names, policy_names)
+             for i, node in enumerate(_items(ctx, top["entities"], ("entities",)))]
+    check_names(ctx, ("entities",), [e.name for e in given], "entity group")  # defaults come from team names
+    entities = _named(given)
     if not entities or sum(e.count for e in entities) == 0:
         raise ctx.fail(("entities",), "no agents", "at least one entity group with count > 0")
-    check_names(ctx, ("entities",), [e.name for e in entities], "entity group")
     _unique(ctx, ("entities",), [e.name for e in entities], "entity group")
 
     interactions = tuple(plugin(ctx, node, ("interactions", i), "interaction")
