@@ -1,5 +1,6 @@
 """A process that opens a LocalPool, runs one call and waits to be killed with its whole process group
-(tests/evaluate/test_leftovers.py): it prints the pool's record file and its names, then sleeps."""
+(tests/evaluate/test_leftovers.py): it prints the pool's record file and its names, then sleeps. Also a
+runner that stalls a worker (tests/evaluate/test_local_pool.py)."""
 
 import json
 import sys
@@ -13,6 +14,14 @@ from swarm_evolve.layout import policy_layout
 from swarm_evolve.sim import Simulator
 
 MISSION = Path(__file__).parents[1] / "train" / "missions" / "train_small.yaml"
+
+
+def slow_rollout(seconds, sim, members, seeds, gains):
+    """A worker's runner that takes `seconds` before it runs its batch: a chunk longer than any grace."""
+    from swarm_evolve.evaluate.context import rollout
+
+    time.sleep(seconds)
+    return rollout(sim, members, seeds, gains)
 
 if __name__ == "__main__":
     sides = {"blue": policy_layout(Simulator(MISSION), "attack")}

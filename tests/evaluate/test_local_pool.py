@@ -61,3 +61,34 @@ def test_the_pool_shuts_down_whatever_its_workers_state(sides, distribution, how
     victim = workers_of(pool)[0]
     os.kill(victim.pid, signal.SIGKILL if how == "killed" else signal.SIGSTOP)
     close_within_bound(pool)
+
+
+def test_an_interrupted_call_with_large_jobs_queued_ends_every_thread(sides):
+    """Ctrl-C while the one worker runs a long chunk and explicit members (16 KB each, more than a pipe
+    holds) wait in the job queue: the worker is killed after the grace, and the queue's feeder thread,
+    blocked on the full pipe, must not keep the executor's thread alive (the interpreter joins it at exit)."""
+    import functools
+
+    import numpy as np
+
+    from swarm_evolve.evaluate import EpisodeJob, ExplicitMember
+    from tests.evaluate.killed_pool import slow_rollout
+
+    vector = np.zeros(sides["blue"].size)
+    jobs = [EpisodeJob(i, "blue", ExplicitMember(vector + i), (i,)) for i in range(200)]
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGALRM, interrupt)
+    started = time.monotonic()
+    try:
+        signal.alarm(3)
+        with pytest.raises(KeyboardInterrupt), LocalPool(sides, 1, runner=functools.partial(slow_rollout, 60)) as pool:
+            pool.evaluate(jobs)
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, previous)
+    assert time.monotonic() - started < CLOSE_BOUND_S
+    managers = [t for t in threading.enumerate() if type(t).__name__ == "_ExecutorManagerThread"]
+    assert not managers and not multiprocessing.active_children()
