@@ -15,9 +15,13 @@ from swarm_evolve.mission import values
 from swarm_evolve.mission.schema import REQUIRED, Field
 
 _SHOWN = 40  # characters of a user's key or value quoted in a message
+# Far past any network the engine can hold (check_limits then names the parameter count); a 400-digit size
+# would make that count too big for the float a message prints it as.
+MAX_LAYER = 10**15
 
 
 def _short(text: str) -> str:
+    text = values.printable(text)
     return text if len(text) <= _SHOWN else text[: _SHOWN - 3] + "..."
 
 
@@ -116,6 +120,8 @@ def _scalar(ctx: Context, field: Field, raw, path: tuple):
         layers = values.to_ints(raw, None, "a list of layer sizes")
         if len(layers) < 2 or min(layers) < 1:
             raise ctx.fail(path, "invalid layer sizes", "at least two positive sizes, input first")
+        if max(layers) > MAX_LAYER:
+            raise ctx.fail(path, f"layer size {_number(max(layers))} is out of range", f"sizes up to {MAX_LAYER}")
         return tuple(layers)
     if kind == "names":
         names = values.to_names(raw)

@@ -13,6 +13,7 @@ from swarm_evolve.mission import values
 from swarm_evolve.mission.checks import check_mission
 from swarm_evolve.mission.fields import Context, check_keys, checked_value, in_range, items, section
 from swarm_evolve.mission.limits import check_limits
+from swarm_evolve.mission.names import check_names
 from swarm_evolve.mission.optimize import build_optimize
 from swarm_evolve.mission.schema import DEFAULT_METRIC, ENTITY, MISSION, POLICY, POSITION_LIMIT, RUN, SPAWN, TEAM, Field
 from swarm_evolve.mission.spec import EntitySpec, MissionSpec, PluginSpec, PolicySpec, RunSpec, SpawnSpec, TeamSpec
@@ -85,6 +86,7 @@ def build_spec(ctx: Context, tree) -> MissionSpec:
     if not teams:
         raise ctx.fail(("teams",), "no teams", "at least one team")
     team_names = [t.name for t in teams]
+    check_names(ctx, ("teams",), team_names, "team", fold_case=True)
     _unique(ctx, ("teams",), team_names, "team")
     for i, team in enumerate(teams):
         for k, ally in enumerate(team.allies):
@@ -99,8 +101,10 @@ def build_spec(ctx: Context, tree) -> MissionSpec:
     policy_names = [p.name for p in policies]
     _unique(ctx, ("policies",), policy_names, "policy")
 
-    entities = _named([_entity(ctx, node, ("entities", i), team_names, policy_names)
-                       for i, node in enumerate(items(ctx, top["entities"], ("entities",)))])
+    given = [_entity(ctx, node, ("entities", i), team_names, policy_names)
+             for i, node in enumerate(items(ctx, top["entities"], ("entities",)))]
+    check_names(ctx, ("entities",), [e.name for e in given], "entity group")  # defaults come from team names
+    entities = _named(given)
     if not entities or sum(e.count for e in entities) == 0:
         raise ctx.fail(("entities",), "no agents", "at least one entity group with count > 0")
     _unique(ctx, ("entities",), [e.name for e in entities], "entity group")

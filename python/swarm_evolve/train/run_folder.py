@@ -11,6 +11,7 @@ One run writes a folder at a time: it holds an advisory lock on the folder's LOC
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import fcntl
 import io
@@ -105,14 +106,27 @@ def remove_temp_files(folder: Path) -> None:
             path.unlink()
 
 
+@contextlib.contextmanager
+def naming(path: Path):
+    """A write's OSError (a full disk, a read-only folder) names `path`: write() and fsync() raise it with
+    no file name, and the command line's one-line error says which file could not be written."""
+    try:
+        yield
+    except OSError as error:
+        if error.filename is not None or error.errno is None:
+            raise
+        raise OSError(error.errno, error.strerror, str(path)) from None
+
+
 def atomic_write(path: Path, write) -> None:
     """Calls write(file object) on a temporary file, fsyncs it, then renames it to `path`."""
     tmp = temp_name(path)
-    with open(tmp, "wb") as f:
-        write(f)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    with naming(path):
+        with open(tmp, "wb") as f:
+            write(f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
 
 
 def atomic_text(path: Path, text: str) -> None:
@@ -161,10 +175,10 @@ class MetricsLog:
         return rows
 
     def append(self, row: dict) -> None:
-        with open(self.jsonl, "a") as f:
+        with naming(self.jsonl), open(self.jsonl, "a") as f:
             f.write(json.dumps(row) + "\n")
         new = not self.csv.exists()
-        with open(self.csv, "a", newline="") as f:
+        with naming(self.csv), open(self.csv, "a", newline="") as f:
             writer = csv.DictWriter(f, self.columns)
             if new:
                 writer.writeheader()
