@@ -1,23 +1,30 @@
-"""Seconds per base_attack episode on one core, split by stage, against the floor of a bare batched MLP
-forward of the same total size; episodes per second when B episodes run in lockstep (Simulator.rollout);
-and the cost per agent-step, without the MLP, as the swarm grows.
+"""One base_attack episode against one core's fp32 FMA peak, measured in the same run (issue #30): the
+peak, each stage's CPU seconds and share, the policy stage's fraction of the peak, the episode against the
+FMA floor of its policy arithmetic, lockstep rollouts of B episodes against B = 1, and the bf16 row.
 
     .venv/bin/python benchmarks/episode.py [--mission missions/base_attack.xml] [-O key.path=value ...]
-        [--repeats 3] [--json]
+        [--windows 5] [--core N] [--save FILE.json] [--baseline FILE.json] [--scaling] [--json]
 
-Targets: the whole episode costs at most 1.5x the floor (the combat issue); B = 16 reaches 1.5x the
-episodes/s of B = 1 (the engine-boundary issue); without the MLP the cost per agent-step grows by at most
-1.5x from 100 to 2,000 agents per team.
-The floor is `repeats x steps` forward passes over as many agents as the episode ran the policy for on
-average. Scaling runs give each team N agents at the paper's spawn density (spawn boxes stretched
-along y), 20 s long.
+How it is measured (benchmarks/cpu_timing.py, docs/performance.md): the process pins itself to one core
+(--core, default the last it may use; the same as running it under `taskset -c N`), every figure is this
+thread's CPU time, and each is the best of --windows windows with the spread (worst over best) beside it.
+  - peak: _core._testing.peak_gflops("fp32"): independent vector FMA chains in registers;
+  - FLOPs: 2 * sum(in * out) per agent-step of the policy (the network's multiply-adds, no padding, bias
+    or activation), times the agent-steps the policy ran for in the episode (recorded once);
+  - the FMA floor: those FLOPs at the peak, the least CPU time the policy arithmetic can take;
+  - the episode: Simulator.run without profiling; the stages: Simulator.run(profile=True), whose stage
+    clocks are the thread's CPU time too (engine/cpu_clock.h);
+  - bare forward: _core._testing.time_policy_forward over as many columns as the episode's mean live
+    agents, and over the 50 of a full team;
+  - rollouts: the same 16 seeds as 16 / B lockstep rollouts of B episodes (Simulator.rollout).
+--save writes the figures as JSON; --baseline reads such a file (an earlier commit's run) and prints each
+stage against it. --scaling adds the cost per agent-step as teams grow to 2,000 agents (slow).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import time
 
 import numpy as np
 
@@ -26,77 +33,163 @@ from swarm_evolve.mission import load_mission
 from swarm_evolve.sim import Simulator
 
 from bench_cli import run
+from cpu_timing import Spread, cpu_windows, fp32_peak, pin
 
-TEAM_SIZES = (100, 500, 2000)
 BATCHES = (1, 4, 16)
+TEAM_SIZES = (100, 500, 2000)
+OTHER_STAGES = ("sense", "control", "motion", "interactions")
+# Targets (issue #30 §2).
+POLICY_FRACTION_TARGET = 0.85
+OTHER_STAGE_TARGET = 0.5
+FLOOR_RATIO_TARGET = 1.6
 
 
-def best_of(repeats: int, run):
-    results = [run() for _ in range(repeats)]
-    return min(results, key=lambda r: r.wall_time)
+def _simulator(mission: str, overrides: list[str], precision: str = "fp32") -> Simulator:
+    spec = load_mission(mission, overrides)
+    extra = [f"policies.{i}.precision={precision}" for i in range(len(spec.policies))]
+    return Simulator(load_mission(mission, overrides + extra))
 
 
-def episode_figures(mission: str, overrides: list[str], repeats: int) -> dict:
-    sim = Simulator(load_mission(mission, overrides))
+def _flops_per_column(layers) -> int:
+    return 2 * sum(a * b for a, b in zip(layers[:-1], layers[1:]))
+
+
+def _spread(s: Spread) -> dict:
+    return {"best": s.best, "worst": s.worst}
+
+
+def forward_gflops(sim: Simulator, name: str, params, columns: int, passes: int, windows: int) -> dict:
+    """The bare batched forward over `columns` columns, `passes` times per window: GFLOP/s, best and worst."""
+    flops = _flops_per_column(sim.policies[name].layers) * columns * passes
+    spread, _ = cpu_windows(windows, lambda: _core._testing.time_policy_forward(sim.model, name, params, columns, passes))
+    return {"columns": columns, "gflops": flops / spread.best * 1e-9, "gflops_worst": flops / spread.worst * 1e-9}
+
+
+def episode_figures(sim: Simulator, windows: int, peak: float) -> dict:
     (name, info), = list(sim.policies.items())[:1]
     params = np.asarray(sim.initial_params(name), dtype=np.float32)
-    # Timed as training runs it, without recording; the same episode (same seed) is then recorded once
-    # to count the agent-steps the policy ran for.
-    result = best_of(repeats, lambda: sim.run(policies={name: params}, profile=True))
-    replay = sim.run(policies={name: params}, record=True).replay
-    policy_agent_steps = int(replay["alive"][:-1][:, np.isin(replay["team"], info.teams)].sum())
-    mean_batch = max(1, round(policy_agent_steps / result.steps))
-    floor = min(_core._testing.time_policy_forward(sim.model, name, params, mean_batch, result.steps)
-                for _ in range(repeats))
-    return {"mission": sim.mission.name, "agents": sim.n_agents, "steps": result.steps,
-            "episode_s": result.wall_time, "stages_s": result.stage_seconds, "mlp_floor_s": floor,
-            "mean_policy_batch": mean_batch, "episode_over_floor": result.wall_time / floor}
+    member = {name: params}
+    replay = sim.run(policies=member, record=True).replay
+    steps = replay["alive"].shape[0] - 1
+    agent_steps = int(replay["alive"][:-1][:, np.isin(replay["team"], info.teams)].sum())
+    flops = _flops_per_column(info.layers) * agent_steps
+    episode, _ = cpu_windows(windows, lambda: sim.run(policies=member))
+    _, profiled = cpu_windows(windows, lambda: sim.run(policies=member, profile=True))
+    stages = {stage: {"best": min(r.stage_seconds[stage] for r in profiled),
+                      "worst": max(r.stage_seconds[stage] for r in profiled)} for stage in profiled[0].stage_seconds}
+    floor = flops / (peak * 1e9)
+    mean_columns = max(1, round(agent_steps / steps))
+    team = int(np.isin(replay["team"], info.teams).sum())
+    return {"mission": sim.mission.name, "policy": name, "layers": list(info.layers), "agents": sim.n_agents,
+            "steps": steps, "agent_steps": agent_steps, "flops": flops, "episode_s": _spread(episode),
+            "stages_s": stages, "floor_s": floor, "episode_over_floor": episode.best / floor,
+            "policy_fraction": flops / stages["policy"]["best"] * 1e-9 / peak,
+            "forward": [forward_gflops(sim, name, params, c, steps, windows) for c in (mean_columns, team)]}
 
 
-def batch_figures(mission: str, overrides: list[str], repeats: int) -> dict:
-    """Episodes per second of one member on the same 16 seeds, run as 16 / B rollouts of B episodes."""
-    sim = Simulator(load_mission(mission, overrides))
+def batch_figures(sim: Simulator, windows: int) -> dict:
+    """Episodes per CPU second of one member on the same 16 seeds, run as 16 / B rollouts of B episodes."""
     name = next(iter(sim.policies))
     member = {name: np.asarray(sim.initial_params(name), dtype=np.float32)}
     seeds = list(range(max(BATCHES)))
+
+    def rollouts(batch: int) -> None:
+        for first in range(0, len(seeds), batch):
+            chunk = seeds[first : first + batch]
+            sim.rollout([member] * len(chunk), chunk)
+
     out = {}
     for batch in BATCHES:
-        best = best_cpu = float("inf")
-        for _ in range(repeats):
-            # The rollout runs on this thread, so its CPU time excludes the time a shared machine gives
-            # to others (wall times there vary by 1.5x).
-            start, start_cpu = time.perf_counter(), time.thread_time()
-            for first in range(0, len(seeds), batch):
-                chunk = seeds[first : first + batch]
-                sim.rollout([member] * len(chunk), chunk)
-            best = min(best, time.perf_counter() - start)
-            best_cpu = min(best_cpu, time.thread_time() - start_cpu)
-        out[batch] = {"episodes_per_s": len(seeds) / best, "episodes_per_cpu_s": len(seeds) / best_cpu}
+        spread, _ = cpu_windows(windows, lambda: rollouts(batch))
+        out[batch] = {"episodes_per_s": len(seeds) / spread.best, "episodes_per_s_worst": len(seeds) / spread.worst}
     for batch in BATCHES:
         out[batch]["over_b1"] = out[batch]["episodes_per_s"] / out[1]["episodes_per_s"]
-        out[batch]["cpu_over_b1"] = out[batch]["episodes_per_cpu_s"] / out[1]["episodes_per_cpu_s"]
     return out
 
 
-def scaling_figures(mission: str, overrides: list[str], repeats: int) -> dict:
+def precision_figures(mission: str, overrides: list[str], windows: int, precision: str) -> dict:
+    sim = _simulator(mission, overrides, precision)
+    name = next(iter(sim.policies))
+    kernel = next(q for q in sim.model.policies if q["name"] == name)["kernel"]
+    member = {name: np.asarray(sim.initial_params(name), dtype=np.float32)}
+    episode, _ = cpu_windows(windows, lambda: sim.run(policies=member))
+    _, profiled = cpu_windows(windows, lambda: sim.run(policies=member, profile=True))
+    return {"kernel": kernel, "episode_s": _spread(episode),
+            "policy_s": min(r.stage_seconds["policy"] for r in profiled)}
+
+
+def scaling_figures(mission: str, overrides: list[str], windows: int) -> dict:
+    """Without the MLP, the CPU cost per agent-step as both teams grow at the paper's spawn density (spawn
+    boxes stretched along y), 20 s episodes."""
     base = load_mission(mission, overrides)
     counts = {e.team: e.count for e in base.entities}
     out = {}
     for n in TEAM_SIZES:
         sized = overrides + ["run.duration=20"]
         for i, entity in enumerate(base.entities):
-            stretch = n / counts[entity.team]
             lo, hi = entity.spawn.y
-            middle, half = (lo + hi) / 2, (hi - lo) / 2 * stretch
+            middle, half = (lo + hi) / 2, (hi - lo) / 2 * n / counts[entity.team]
             sized += [f"entities.{i}.count={n}", f"entities.{i}.spawn.y=[{middle - half},{middle + half}]"]
         sim = Simulator(load_mission(mission, sized))
-        result = best_of(repeats, lambda: sim.run(profile=True))
+        spread, profiled = cpu_windows(windows, lambda: sim.run(profile=True))
         agent_steps = int(sim.run(record=True).replay["alive"][:-1].sum())
-        without_mlp = result.wall_time - result.stage_seconds["policy"]
-        out[n] = {"agent_steps": agent_steps, "episode_s": result.wall_time,
-                  "us_per_agent_step_without_mlp": without_mlp / agent_steps * 1e6,
-                  "us_per_agent_step": result.wall_time / agent_steps * 1e6}
+        without_mlp = spread.best - min(r.stage_seconds["policy"] for r in profiled)
+        out[n] = {"agent_steps": agent_steps, "episode_s": spread.best,
+                  "us_per_agent_step_without_mlp": without_mlp / agent_steps * 1e6}
     return out
+
+
+def print_figures(r: dict, baseline: dict | None) -> None:
+    e, peak = r["episode"], r["peak_gflops"]
+    print(f"pinned to core {r['core']}; CPU time of this thread, best of {r['windows']} windows "
+          f"(spread: worst over best); other processes on the machine still share caches and clock")
+    print(f"fp32 FMA peak: {peak['best']:.1f} GFLOP/s (worst window {peak['worst']:.1f})")
+    print(f"{e['mission']}: policy '{e['policy']}' {'-'.join(map(str, e['layers']))}, {e['agents']} agents, "
+          f"{e['steps']} steps, {e['agent_steps']} agent-steps of the policy, {e['flops'] / 1e9:.2f} GFLOP")
+    ep = e["episode_s"]
+    print(f"  episode {ep['best'] * 1e3:.1f} ms (spread {ep['worst'] / ep['best'] - 1:.0%}), FMA floor "
+          f"{e['floor_s'] * 1e3:.1f} ms")
+    base_stages = baseline["episode"]["stages_s"] if baseline else None
+    # Shares of the profiled episode: its stage clocks (two system calls a stage and step) add to it.
+    profiled = sum(s["best"] for s in e["stages_s"].values())
+    print(f"    {'stage':<13}{'ms':>8}{'spread':>8}{'share':>8}" + (f"{'baseline':>10}{'ratio':>7}" if baseline else ""))
+    for stage, s in e["stages_s"].items():
+        line = (f"    {stage:<13}{s['best'] * 1e3:8.1f}{s['worst'] / s['best'] - 1:8.0%}"
+                f"{s['best'] / profiled:8.1%}")
+        if base_stages:
+            b = base_stages[stage]["best"]
+            line += f"{b * 1e3:10.1f}{s['best'] / b if b else float('nan'):7.2f}"
+        print(line)
+    print(f"    {'(profiled)':<13}{profiled * 1e3:8.1f}")
+    for f in e["forward"]:
+        print(f"  bare forward, {f['columns']} columns: {f['gflops']:.1f} GFLOP/s ({f['gflops'] / peak['best']:.0%} "
+              f"of peak; worst window {f['gflops_worst']:.1f})")
+    b = r["batches"]
+    print("  lockstep rollouts of one member, 16 seeds, episodes per CPU second:")
+    for batch, f in b.items():
+        print(f"    B = {batch:>2}: {f['episodes_per_s']:6.2f} (worst window {f['episodes_per_s_worst']:.2f})  "
+              f"{f['over_b1']:.2f}x B = 1")
+    fp32_episode = e["episode_s"]["best"]
+    for precision, f in r["precisions"].items():
+        print(f"  {precision} ({f['kernel']} kernel): episode {f['episode_s']['best'] * 1e3:.1f} ms, policy stage "
+              f"{f['policy_s'] * 1e3:.1f} ms, {fp32_episode / f['episode_s']['best']:.2f}x fp32 episodes/s")
+    if "scaling" in r:
+        print("  CPU cost per agent-step without the MLP (20 s episodes, paper density):")
+        for n, f in r["scaling"].items():
+            print(f"    {n:>5} per team: {f['us_per_agent_step_without_mlp']:6.2f} us ({f['episode_s']:.2f} s)")
+    print("targets (issue #30):")
+    print(f"  policy stage, tanh included: {e['policy_fraction']:.0%} of the peak (target >= "
+          f"{POLICY_FRACTION_TARGET:.0%})")
+    print(f"  episode: {e['episode_over_floor']:.2f}x the FMA floor (target <= {FLOOR_RATIO_TARGET}x)")
+    if base_stages:
+        for stage in OTHER_STAGES:
+            ratio = e["stages_s"][stage]["best"] / base_stages[stage]["best"]
+            print(f"  {stage}: {ratio:.2f}x the baseline (target <= {OTHER_STAGE_TARGET}x)")
+        now = sum(e["stages_s"][s]["best"] for s in OTHER_STAGES)
+        then = sum(base_stages[s]["best"] for s in OTHER_STAGES)
+        print(f"  {' + '.join(OTHER_STAGES)}: {now * 1e3:.1f} ms against {then * 1e3:.1f} ms, {now / then:.2f}x")
+    worst = min(f["over_b1"] for f in b.values())
+    print(f"  batched rollouts: the slowest B is {worst:.2f}x B = 1 (target >= 1.00x)")
 
 
 def main() -> None:
@@ -104,31 +197,38 @@ def main() -> None:
     parser.add_argument("--mission", default="missions/base_attack.xml")
     parser.add_argument("-O", "--override", action="append", default=[], metavar="KEY.PATH=VALUE",
                         help="mission override, as for swarm-run (repeatable)")
-    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--windows", type=int, default=5, help="timing windows per figure; the best is kept")
+    parser.add_argument("--core", type=int, default=None, help="the core to pin to (default: the last allowed)")
+    parser.add_argument("--save", metavar="FILE.json", help="write the figures as JSON")
+    parser.add_argument("--baseline", metavar="FILE.json", help="an earlier --save, to print the stages against")
+    parser.add_argument("--scaling", action="store_true", help="add the per-agent-step cost as teams grow (slow)")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
-    episode = episode_figures(args.mission, args.override, args.repeats)
-    batches = batch_figures(args.mission, args.override, args.repeats)
-    scaling = scaling_figures(args.mission, args.override, max(1, args.repeats - 1))
-    growth = scaling[TEAM_SIZES[-1]]["us_per_agent_step_without_mlp"] / scaling[TEAM_SIZES[0]]["us_per_agent_step_without_mlp"]
+    if args.windows < 1:
+        raise SystemExit("error: --windows must be at least 1")
+    baseline = None
+    if args.baseline:
+        try:
+            with open(args.baseline) as f:
+                baseline = json.load(f)
+        except (OSError, ValueError) as error:
+            raise SystemExit(f"error: --baseline {args.baseline}: {error}") from None
+    core = pin(args.core)
+    peak = fp32_peak(args.windows)
+    sim = _simulator(args.mission, args.override)
+    r = {"core": core, "windows": args.windows, "peak_gflops": _spread(peak),
+         "episode": episode_figures(sim, args.windows, peak.best),
+         "batches": batch_figures(sim, args.windows),
+         "precisions": {p: precision_figures(args.mission, args.override, args.windows, p) for p in ("bf16",)}}
+    if args.scaling:
+        r["scaling"] = scaling_figures(args.mission, args.override, args.windows)
+    if args.save:
+        with open(args.save, "w") as f:
+            json.dump(r, f, indent=1)
     if args.json:
-        print(json.dumps({"episode": episode, "batches": batches, "scaling": scaling, "growth_without_mlp": growth}))
-        return
-    print(f"{episode['mission']}: {episode['agents']} agents, {episode['steps']} steps, best of {args.repeats}")
-    print(f"  episode {episode['episode_s']:.3f} s   MLP floor {episode['mlp_floor_s']:.3f} s "
-          f"(batch {episode['mean_policy_batch']})   ratio {episode['episode_over_floor']:.2f}x (target <= 1.5x)")
-    for stage, seconds in episode["stages_s"].items():
-        print(f"    {stage:<13}{seconds:8.3f} s  {seconds / episode['episode_s'] * 100:5.1f} %")
-    print("  lockstep rollouts of one member, 16 episodes, one core:")
-    for batch, f in batches.items():
-        print(f"    B = {batch:>2}: {f['episodes_per_s']:6.2f} episodes/s  {f['over_b1']:.2f}x B = 1;  "
-              f"{f['episodes_per_cpu_s']:6.2f} per CPU second  {f['cpu_over_b1']:.2f}x"
-              + ("  (target >= 1.5x)" if batch == max(BATCHES) else ""))
-    print("  cost per agent-step (20 s episodes, paper density):")
-    for n, f in scaling.items():
-        print(f"    {n:>5} per team: {f['us_per_agent_step_without_mlp']:6.2f} us without MLP, "
-              f"{f['us_per_agent_step']:6.2f} us with ({f['episode_s']:.2f} s)")
-    print(f"  growth without MLP, {TEAM_SIZES[0]} -> {TEAM_SIZES[-1]} per team: {growth:.2f}x (target <= 1.5x)")
+        print(json.dumps(r))
+    else:
+        print_figures(r, baseline)
 
 
 if __name__ == "__main__":

@@ -14,8 +14,9 @@ How it is measured (docs/performance.md):
     activations;
   - peaks are register-only microkernels of each kernel's instructions on one core
     (swarm_evolve._core._testing.peak_gflops): fp32 FMA, AVX-512 BF16 VDPBF16PS, AMX TDPBF16PS;
-  - episodes per second: Simulator.rollout of B episodes with distinct seeds, B / wall time (one thread).
-Every figure is the best of --repeats, since the machine is shared.
+  - episodes per second: Simulator.rollout of B episodes with distinct seeds, B / CPU time (one thread).
+Timed as benchmarks/cpu_timing.py says: pinned to one core (--core), this thread's CPU time, every figure
+the best of --repeats windows, since the machine is shared.
 """
 
 from __future__ import annotations
@@ -31,6 +32,7 @@ from swarm_evolve.mission import load_mission
 from swarm_evolve.sim import Simulator
 
 from bench_cli import run
+from cpu_timing import pin
 
 BATCHES = (1, 4, 16)
 
@@ -72,14 +74,15 @@ def roofline_figures(mission: str, overrides: list[str], repeats: int, batches=B
            "columns_per_episode": columns, "flops_per_column": flops, "peak_gflops": peak, "kernel": kernel,
            "stage": {}, "episodes": {}}
     for precision, sim in sims.items():
-        profiled = min((sim.run(policies={name: params}, profile=True) for _ in range(repeats)),
-                       key=lambda r: r.wall_time)
-        out.setdefault("profiled_b1", {})[precision] = {"episode_s": profiled.wall_time,
-                                                        "policy_s": profiled.stage_seconds["policy"]}
+        profiled = [sim.run(policies={name: params}, profile=True) for _ in range(repeats)]
+        out.setdefault("profiled_b1", {})[precision] = {
+            "episode_s": min(sum(r.stage_seconds.values()) for r in profiled),
+            "policy_s": min(r.stage_seconds["policy"] for r in profiled)}
         for b in batches:
             n = columns * b
             reps = max(1, steps // b)  # about one episode's worth of columns per timing
-            seconds = min(_core._testing.time_policy_forward(sim.model, name, params, n, reps) for _ in range(repeats)) / reps
+            seconds = min(_cpu_seconds(lambda: _core._testing.time_policy_forward(sim.model, name, params, n, reps))
+                          for _ in range(repeats)) / reps
             gflops = flops * n / seconds * 1e-9
             ceiling = peak["fp32"] if kernel[precision] == "fp32" else peak[kernel[precision]]
             out["stage"].setdefault(precision, {})[b] = {
@@ -87,8 +90,8 @@ def roofline_figures(mission: str, overrides: list[str], repeats: int, batches=B
                 "fraction_of_peak": gflops / ceiling}
             members = [{name: params}] * b
             seeds = list(range(1, b + 1))
-            wall = min(_timed(lambda: sim.rollout(members, seeds)) for _ in range(repeats))
-            out["episodes"].setdefault(precision, {})[b] = {"episodes_per_s": b / wall}
+            cpu = min(_cpu_seconds(lambda: sim.rollout(members, seeds)) for _ in range(repeats))
+            out["episodes"].setdefault(precision, {})[b] = {"episodes_per_s": b / cpu}
     base_stage = out["stage"]["fp32"][batches[0]]["policy_s_per_episode"]
     base_eps = out["episodes"]["fp32"][batches[0]]["episodes_per_s"]
     top = batches[-1]
@@ -99,10 +102,10 @@ def roofline_figures(mission: str, overrides: list[str], repeats: int, batches=B
     return out
 
 
-def _timed(run) -> float:
-    start = time.perf_counter()
+def _cpu_seconds(run) -> float:
+    start = time.thread_time()
     run()
-    return time.perf_counter() - start
+    return time.thread_time() - start
 
 
 def print_roofline(r: dict) -> None:
@@ -122,7 +125,7 @@ def print_roofline(r: dict) -> None:
                   f"{f['policy_s_per_episode']:>11.4f}{f['gflops']:>9.1f}{f['fraction_of_peak'] * 100:>8.1f}%"
                   f"{eps:>12.2f}")
     for precision, f in r["profiled_b1"].items():
-        print(f"  profiled B=1 episode, {precision}: {f['episode_s']:.3f} s, policy stage {f['policy_s']:.3f} s")
+        print(f"  profiled B=1 episode (CPU), {precision}: {f['episode_s']:.3f} s, policy stage {f['policy_s']:.3f} s")
     t = r["targets"]
     print(f"  bf16 policy stage at B={t['batch']} vs fp32 at B=1: {t['bf16_stage_speedup']:.2f}x faster (target >= 4x)")
     print(f"  bf16 episodes/s at B={t['batch']} vs fp32 at B=1: {t['bf16_episode_speedup']:.2f}x (target >= 2x)")
@@ -135,8 +138,10 @@ def main() -> None:
                         help="mission override, as for swarm-run (repeatable)")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--batches", type=int, nargs="+", default=list(BATCHES))
+    parser.add_argument("--core", type=int, default=None, help="the core to pin to (default: the last allowed)")
     parser.add_argument("--json", action="store_true")
     args = parser.parse_args()
+    pin(args.core)
     r = roofline_figures(args.mission, args.override, args.repeats, tuple(args.batches))
     if args.json:
         print(json.dumps(r))

@@ -374,19 +374,19 @@ void to_bf16_rows(DenseKernel kernel, const float* const* x, int n, int in, int 
 // the arithmetic peak of one core for each kernel, measured rather than taken from a data sheet (the
 // clock under load is what it is). FLOP counts: an fp32 FMA on 16 lanes is 32; VDPBF16PS on 16 lanes
 // 64; TDPBF16PS on 16 x 16 x 32 is 16,384.
-#include <chrono>
+#include "engine/cpu_clock.h"
 
 namespace swarm {
 namespace {
 
+// Timed by this thread's CPU time: time the scheduler gives other processes is not the core's.
 template <typename Body>
 double gflops_for(double seconds, double flops_per_round, Body body) {
-  using Clock = std::chrono::steady_clock;
   long rounds = 1024;
   for (;;) {
-    const auto start = Clock::now();
+    const double start = thread_cpu_seconds();
     body(rounds);
-    const double s = std::chrono::duration<double>(Clock::now() - start).count();
+    const double s = thread_cpu_seconds() - start;
     if (s >= seconds) return flops_per_round * rounds / s * 1e-9;
     rounds *= 2;
   }

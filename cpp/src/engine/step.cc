@@ -1,8 +1,8 @@
 // step(): the fixed stage order (docs/architecture.md), in two phases. Each stage is a loop over groups
 // (one virtual call per group) or over interaction plugins; nothing here allocates.
-#include <chrono>
 #include <cmath>
 
+#include "engine/cpu_clock.h"
 #include "engine/mlp.h"
 #include "engine/observation.h"
 #include "engine/sensing.h"
@@ -77,16 +77,17 @@ bool end_stage(const Model& m, const Data& d) {
   return false;
 }
 
-// Runs one stage, adding its wall time to data.stage_seconds when profiling (off: one branch).
+// Runs one stage, adding the CPU time it took on this thread to data.stage_seconds when profiling (off:
+// one branch).
 template <typename Stage>
 void timed(Data& d, StageId id, Stage&& stage) {
   if (!d.profile) {
     stage();
     return;
   }
-  const auto start = std::chrono::steady_clock::now();
+  const double start = thread_cpu_seconds();
   stage();
-  d.stage_seconds[id] += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  d.stage_seconds[id] += thread_cpu_seconds() - start;
 }
 
 }  // namespace
