@@ -85,6 +85,12 @@ def test_golden_score():
 GOLDEN_TEAM_MATCH_SMALL_SEED_7 = (600, {"blue": (2, 3, 0, 0, 0, 6, 2), "red": (3, 2, 0, 0, 0, 11, 3)})
 # The score per instruction set the engine was built for (_core.BUILD_ISA: FMA contraction and Eigen's
 # packet width change the last bits, so the 9th digit): a -march=native build on AVX-512 with FMA, one on
-# AVX2 with FMA (an AMD EPYC, Zen 3: the same value), and a SWARM_PORTABLE (baseline x86-64) build, which
-# `make sanitize` also is.
-GOLDEN_BLUE_SCORE = {"avx512f+fma": 19.931085385, "avx2+fma": 19.931085385, "x86-64": 19.93108539}
+# AVX2 with FMA (an AMD EPYC, Zen 3), and a SWARM_PORTABLE (baseline x86-64) build, which `make sanitize`
+# also is. Last changed with the policy stage's rational tanh (issue #30; engine/dense_math.h, within 6 ulp
+# of tanh where the Taylor-and-exp one it replaced was within 4; docs/performance.md): only the tanh moved
+# the score, from 19.931085385 with FMA and 19.93108539 portable (a build with the new fp32 panels and
+# tiles but the old tanh still gave 19.931085385), and the events stayed. The AVX-512 value is the AVX2
+# one by construction, not measured on AVX-512: every lane of the new tanh runs the same operations and
+# contractions whatever the vector width, as the rest of the engine already did (the two builds gave the
+# same score before).
+GOLDEN_BLUE_SCORE = {"avx512f+fma": 19.931085378, "avx2+fma": 19.931085378, "x86-64": 19.931085373}

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from swarm_evolve import MissionError, policy
+from swarm_evolve import MissionError, _core, policy
 from swarm_evolve.sim import Simulator
 from tests.policy.conftest import observe, NEURAL_SMALL, THREE_AGENTS, mission_tree, numpy_mlp
 
@@ -23,6 +23,22 @@ def test_entities_without_a_policy_share_the_implicit_default(write_tree):
     info = Simulator(write_tree(tree)).policies["default"]
     assert info.layers == policy.DEFAULT_LAYERS and info.activation == "tanh" and info.n_params == 71_003
     assert info.teams == ("blue", "red")
+
+
+def test_tanh_is_within_its_stated_bound():
+    """The policy stage's tanh (engine/dense_math.h: a rational function, clamped at |x| = 9) is within 6 ulp
+    of float64 tanh over its whole range, with FMA or without (a portable build), odd, and passes NaN and
+    the infinities."""
+    rng = np.random.default_rng(3)
+    x = np.concatenate([np.linspace(0, 12, 2_000_001), 10 ** rng.uniform(-30, 1, 500_000)]).astype(np.float32)
+    got = _core._testing.dense_tanh(x).astype(np.float64)
+    want = np.tanh(x.astype(np.float64))
+    ulps = np.abs(got - want) / np.spacing(want.astype(np.float32)).astype(np.float64)
+    assert ulps.max() <= 6
+    assert np.array_equal(_core._testing.dense_tanh(-x), -_core._testing.dense_tanh(x))
+    special = _core._testing.dense_tanh(np.array([np.nan, np.inf, -np.inf, 0.0], np.float32))
+    assert np.isnan(special[0]) and abs(special[1] - 1.0) <= 6 * 2**-24 and special[2] == -special[1]
+    assert special[3] == 0.0
 
 
 def test_mlp_matches_numpy():

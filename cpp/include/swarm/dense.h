@@ -24,6 +24,16 @@ namespace swarm {
 
 constexpr int kPanel = 16;  // output rows per weight panel: one 512-bit vector of floats
 
+// Output rows per panel of the fp32 kernel's weights: one vector on AVX-512 (kPanel), else 8 (one AVX2
+// vector, two SSE ones). Narrower panels pad less: SPEC §5's layers of 200, 50 and 3 outputs compute 200,
+// 56 and 8 rows instead of 208, 64 and 16 (8 % fewer multiply-adds). Outputs are still sized in whole
+// kPanel panels, which hold the fp32 kernel's.
+#if defined(__AVX512F__)
+constexpr int kFp32Panel = kPanel;
+#else
+constexpr int kFp32Panel = 8;
+#endif
+
 enum class Activation { Tanh = 0, Relu = 1, Linear = 2 };
 
 inline int panels_for(int rows) { return (rows + kPanel - 1) / kPanel; }
@@ -42,8 +52,10 @@ inline int bf16_k_pad(int in) { return (in + kBf16Chunk - 1) / kBf16Chunk * kBf1
 
 struct PackedLayer {
   int in = 0, out = 0;
-  Eigen::VectorXf weights;  // (panels * in * kPanel): weights[(p * in + k) * kPanel + r] = W(p * kPanel + r, k)
-  Eigen::VectorXf bias;     // (panels * kPanel), zero-padded
+  // fp32 panels of kFp32Panel rows: weights[(p * in + k) * kFp32Panel + r] = W(p * kFp32Panel + r, k),
+  // zero-padded to whole panels.
+  Eigen::VectorXf weights;
+  Eigen::VectorXf bias;  // (panels_for(out) * kPanel), zero-padded
   // bf16 kernels only (else empty): the weights rounded to bf16, in panels of pairs: with kp = k_pad / 2,
   // weights_bf16[((p * kp + q) * kPanel + r) * 2 + i] = bf16(W(p * kPanel + r, 2 q + i)), zero-padded.
   // That is the VNNI layout both VDPBF16PS (per 32-bit lane) and TDPBF16PS (per tile row) read; 16
@@ -91,7 +103,7 @@ void to_bf16_rows(DenseKernel kernel, const float* const* x, int n, int in, int 
 // (fp32: the fp32 kernel's vector FMA as this build compiles it); `kernel` must be available.
 double peak_gflops(DenseKernel kernel, double seconds);
 
-// tanh on one float, as dense_forward computes it (within 4 ulp; tests/policy/test_policy_mlp.py).
+// tanh on one float, as dense_forward computes it (within 6 ulp, dense_math.h; tests/policy/test_policy_mlp.py).
 float dense_tanh(float x);
 
 }  // namespace swarm

@@ -106,8 +106,8 @@ SWARM_TARGET_BF16 inline __m512bh load_bh(const uint16_t* p) {
 }
 
 // tanh for the bf16 kernels, whose every hidden activation is then rounded to bf16 (relative error up
-// to 2^-9): tanh|x| = (1 - e) / (1 + e), e = exp(-2|x|), |x| capped at 9, as dense_math.h's tanh_vec but
-// cheaper where that precision is not kept: e from a degree-6 Taylor series of 2^f (truncation below
+// to 2^-9): tanh|x| = (1 - e) / (1 + e), e = exp(-2|x|), |x| capped at 9, cheaper than dense_math.h's
+// tanh_vec where that precision is not kept: e from a degree-6 Taylor series of 2^f (truncation below
 // 2e-7 relative at |f ln 2| <= 0.347) scaled by VSCALEFPS, and the division as VRCP14PS (relative
 // error below 2^-14, Intel SDM Vol. 2C, VRCP14PS) refined by one Newton step r (2 - d r). No small-|x|
 // series: near 0 the absolute error stays below 3e-7, far under a bf16 rounding of the outputs.

@@ -9,6 +9,8 @@
 // stack for every operation. The arithmetic is elementwise, so both widths give the same bits.
 #pragma once
 
+#include <immintrin.h>
+
 #include <cstring>
 
 #include "engine/native_vector.h"
@@ -18,18 +20,9 @@ namespace swarm {
 namespace dense_math {
 
 typedef float Vec __attribute__((vector_size(kPanel * sizeof(float))));
-typedef int IntVec __attribute__((vector_size(kPanel * sizeof(int))));
 constexpr int kNativeLanes = kNativeVectorBytes / sizeof(float);  // 16, 8 or 4
 typedef float NativeVec __attribute__((vector_size(kNativeLanes * sizeof(float))));
-typedef int NativeIntVec __attribute__((vector_size(kNativeLanes * sizeof(int))));
-static_assert(kPanel % kNativeLanes == 0, "a panel is a whole number of native vectors");
-
-// The integer vector of a float vector's width, for bit manipulation.
-template <typename V> struct IntOf;
-template <> struct IntOf<Vec> { using type = IntVec; };
-#if !defined(__AVX512F__)
-template <> struct IntOf<NativeVec> { using type = NativeIntVec; };
-#endif
+static_assert(kFp32Panel % kNativeLanes == 0, "an fp32 panel is a whole number of native vectors");
 
 template <typename V = Vec>
 inline __attribute__((always_inline)) V load(const float* p) {
@@ -44,60 +37,47 @@ inline __attribute__((always_inline)) void store(float* p, V v) { std::memcpy(p,
 template <typename V = Vec>
 inline __attribute__((always_inline)) V splat(float x) { return V{} + x; }
 
-// exp(t) for t in [-18, 0]: t log2(e) = n + f with n an integer and |f| <= 1/2; 2^f = e^(f ln 2) from
-// its Taylor series to degree 7 (truncation below 5e-9 relative at |f ln 2| <= 0.347); 2^n from the
-// exponent bits.
-template <typename V>
-inline __attribute__((always_inline)) V exp_nonpositive(V t) {
-  constexpr float kLog2e = 1.44269504088896341f, kLn2 = 0.693147180559945309f;
-  constexpr float kRound = 12582912.0f;  // 1.5 * 2^23: adding and subtracting it rounds to an integer
-  using IV = typename IntOf<V>::type;
-  const V scaled = t * kLog2e;
-  const V n = (scaled + kRound) - kRound;
-  const V z = (scaled - n) * kLn2;
-  V p = splat<V>(1.0f / 5040);
-  p = p * z + 1.0f / 720;
-  p = p * z + 1.0f / 120;
-  p = p * z + 1.0f / 24;
-  p = p * z + 1.0f / 6;
-  p = p * z + 0.5f;
-  p = p * z + 1.0f;
-  p = p * z + 1.0f;
-  const IV bits = (__builtin_convertvector(n, IV) + 127) << 23;
-  V two_n;
-  std::memcpy(&two_n, &bits, sizeof two_n);
-  return p * two_n;
+// tanh as an odd rational function, x P(x^2) / Q(x^2) with P and Q of degree 4 in x^2, on |x| <= 9;
+// beyond, x is clamped to +-9, where tanh is within 1 ulp of +-1 (1 - tanh 9 = 3.05e-8, and a float
+// rounds to 1 above 1 - 2^-25). The coefficients are this project's fit: a minimax fit of the relative
+// error of tanh(x) / x as a rational function of x^2 on [0, 81] (Lawson's iteratively reweighted least
+// squares on a dense grid: 2.1e-8 relative before rounding), then rounded to float and moved by a few
+// ulp where that lowered the largest error of the float arithmetic below. Measured against float64
+// tanh on 2e7 evenly spaced points of [0, 10]: within 6 ulp (5.4 at most, near |x| = 6.3, 0.8 on
+// average, with FMA; 5.9 without, as a portable build computes it), an absolute error below 3.6e-7
+// (tests/policy/test_policy_mlp.py checks the bound).
+// Cost: 10 multiply-adds, 2 multiplies, 2 comparisons and one division; the Taylor and exp branches
+// this replaces took about twice that, a fifth of the policy stage (docs/performance.md). Every lane
+// runs the same operations whatever the vector width (and, with FMA, the same contractions), so an
+// AVX-512 build gives the AVX2 build's bits. NaN stays NaN.
+// x clamped to [-9, 9] on native vectors by MINPS and MAXPS, which return their second operand when
+// either is NaN (Intel SDM Vol. 2B, MINPS), so NaN passes. (Written as selects, GCC emits a compare and
+// a blend for each bound, twice the instructions.)
+inline __attribute__((always_inline)) NativeVec clamp9(NativeVec x) {
+#if defined(__AVX512F__)
+  return _mm512_max_ps(_mm512_set1_ps(-9.0f), _mm512_min_ps(_mm512_set1_ps(9.0f), x));
+#elif defined(__AVX__)
+  return _mm256_max_ps(_mm256_set1_ps(-9.0f), _mm256_min_ps(_mm256_set1_ps(9.0f), x));
+#else
+  return _mm_max_ps(_mm_set1_ps(-9.0f), _mm_min_ps(_mm_set1_ps(9.0f), x));
+#endif
 }
 
-// tanh, odd: for |x| < 1/8 its Taylor series to x^9 (truncation below 1e-11 relative); above,
-// (1 - e) / (1 + e) with e = exp(-2|x|), where 1 - e keeps a relative error of a few ulp; |x| is capped
-// at 9, beyond which tanh rounds to 1. NaN stays NaN.
-template <typename V>
-inline __attribute__((always_inline)) V tanh_vec(V x) {
-  using IV = typename IntOf<V>::type;
-  const IV sign_mask = IV{} + static_cast<int>(0x80000000u);
-  IV x_bits;
-  std::memcpy(&x_bits, &x, sizeof x);
-  const IV sign = x_bits & sign_mask;
-  const IV abs_bits = x_bits & ~sign_mask;
-  V a;
-  std::memcpy(&a, &abs_bits, sizeof a);
-  a = a > 9.0f ? splat<V>(9.0f) : a;
-  const V a2 = a * a;
-  V series = splat<V>(62.0f / 2835);
-  series = series * a2 - 17.0f / 315;
-  series = series * a2 + 2.0f / 15;
-  series = series * a2 - 1.0f / 3;
-  series = (series * a2) * a + a;
-  const V e = exp_nonpositive(-2.0f * a);
-  const V ratio = (1.0f - e) / (1.0f + e);
-  const V magnitude = a < 0.125f ? series : ratio;
-  IV out_bits;
-  std::memcpy(&out_bits, &magnitude, sizeof magnitude);
-  out_bits |= sign;
-  V out;
-  std::memcpy(&out, &out_bits, sizeof out);
-  return out;
+inline __attribute__((always_inline)) NativeVec tanh_vec(NativeVec x) {
+  using V = NativeVec;
+  const V xc = clamp9(x);
+  const V t = xc * xc;
+  V p = splat<V>(0x1.cadaaap-27f);
+  p = p * t + 0x1.59c29ap-16f;
+  p = p * t + 0x1.ca2c2p-9f;
+  p = p * t + 0x1.120b1p-3f;
+  p = p * t + 1.0f;
+  V q = splat<V>(0x1.a17ed4p-21f);
+  q = q * t + 0x1.5885a2p-12f;
+  q = q * t + 0x1.a7f7c4p-6f;
+  q = q * t + 0x1.de5ad2p-2f;
+  q = q * t + 1.0f;
+  return (xc * p) / q;
 }
 
 template <typename V>
