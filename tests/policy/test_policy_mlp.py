@@ -41,6 +41,22 @@ def test_tanh_is_within_its_stated_bound():
     assert special[3] == 0.0
 
 
+@pytest.mark.parametrize("layers", [[102, 8, 3], [102, 24, 3], [102, 200, 200, 50, 3]])
+def test_a_column_gives_the_same_bits_whatever_the_columns_beside_it(write_tree, layers):
+    """Every tile shape (one to a dozen columns, one or more panels) sums each output alike: a column's
+    outputs do not depend on how many columns share the product."""
+    tree = mission_tree(NEURAL_SMALL)
+    tree["policies"] = [{**tree["policies"][0], "layers": layers}]
+    sim = Simulator(write_tree(tree))
+    name = next(iter(sim.policies))
+    rng = np.random.default_rng(6)
+    params = rng.normal(0, 0.5, policy.n_params(layers)).astype(np.float32)
+    x = rng.normal(0, 1, (102, 30)).astype(np.float32)
+    alone = np.concatenate([sim.model.policy_forward(name, params, x[:, j : j + 1]) for j in range(30)], axis=1)
+    for n in range(2, 31):
+        assert np.array_equal(sim.model.policy_forward(name, params, x[:, :n]), alone[:, :n]), n
+
+
 def test_mlp_matches_numpy():
     sim = Simulator(NEURAL_SMALL)
     rng = np.random.default_rng(0)

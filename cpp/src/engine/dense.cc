@@ -5,9 +5,8 @@
 // panels or columns) run the same per-element arithmetic, which is what makes the result independent of
 // the tiling, and of the tile shape each instruction set gets.
 //
-// The arithmetic is on the target's native vectors (dense_math.h's NativeVec); this file
-// is compiled with -ffp-contract=fast (CMakeLists.txt) so `acc + w * x` is one FMA wherever the target
-// has FMA, in every tile alike.
+// The arithmetic is on the target's native vectors (dense_math.h's NativeVec); every term is one FMA
+// wherever the target has FMA (dense_math.h's mul_add), in every tile alike.
 #include "swarm/dense.h"
 
 #include "engine/dense_math.h"
@@ -55,7 +54,7 @@ void tile(const PackedLayer& layer, Activation activation, int p0, const float* 
     for (int r = 0; r < R; ++r) wk[r] = load<NativeVec>(w[r] + k * kFp32Panel);
     for (int c = 0; c < C; ++c) {
       const float xk = x[c][k];
-      for (int r = 0; r < R; ++r) acc[r][c] = acc[r][c] + wk[r] * xk;
+      for (int r = 0; r < R; ++r) acc[r][c] = mul_add(wk[r], splat<NativeVec>(xk), acc[r][c]);
     }
   }
   for (int r = 0; r < R; ++r) {

@@ -50,6 +50,21 @@ inline __attribute__((always_inline)) V splat(float x) { return V{} + x; }
 // this replaces took about twice that, a fifth of the policy stage (docs/performance.md). Every lane
 // runs the same operations whatever the vector width (and, with FMA, the same contractions), so an
 // AVX-512 build gives the AVX2 build's bits. NaN stays NaN.
+// a * b + c on native vectors: one FMA where the target has FMA, else a product and a sum. Written as an
+// instruction, not left to -ffp-contract: GCC's tuning for AMD Zen (-march=native there) does not form
+// an FMA on a loop-carried chain such as a dense tile's single accumulator (its "avoid FMA chains"
+// heuristic), so a one-column tile would sum with two roundings per term while wider tiles fuse them,
+// and a column's result would depend on how many columns share the product.
+inline __attribute__((always_inline)) NativeVec mul_add(NativeVec a, NativeVec b, NativeVec c) {
+#if defined(__AVX512F__)
+  return _mm512_fmadd_ps(a, b, c);
+#elif defined(__FMA__)
+  return _mm256_fmadd_ps(a, b, c);
+#else
+  return a * b + c;  // no FMA instruction: nothing to contract
+#endif
+}
+
 // x clamped to [-9, 9] on native vectors by MINPS and MAXPS, which return their second operand when
 // either is NaN (Intel SDM Vol. 2B, MINPS), so NaN passes. (Written as selects, GCC emits a compare and
 // a blend for each bound, twice the instructions.)
