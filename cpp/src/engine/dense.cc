@@ -53,8 +53,8 @@ void tile(const PackedLayer& layer, Activation activation, int p0, const float* 
     NativeVec wk[R];
     for (int r = 0; r < R; ++r) wk[r] = load<NativeVec>(w[r] + k * kFp32Panel);
     for (int c = 0; c < C; ++c) {
-      const float xk = x[c][k];
-      for (int r = 0; r < R; ++r) acc[r][c] = mul_add(wk[r], splat<NativeVec>(xk), acc[r][c]);
+      const NativeVec xk = broadcast(x[c][k]);
+      for (int r = 0; r < R; ++r) acc[r][c] = mul_add(wk[r], xk, acc[r][c]);
     }
   }
   for (int r = 0; r < R; ++r) {

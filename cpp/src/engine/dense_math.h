@@ -65,6 +65,17 @@ inline __attribute__((always_inline)) NativeVec mul_add(NativeVec a, NativeVec b
 #endif
 }
 
+// x in every lane of a native vector, as one broadcast (splat's V{} + x is a real addition: -0 + 0 is +0).
+inline __attribute__((always_inline)) NativeVec broadcast(float x) {
+#if defined(__AVX512F__)
+  return _mm512_set1_ps(x);
+#elif defined(__AVX__)
+  return _mm256_set1_ps(x);
+#else
+  return _mm_set1_ps(x);
+#endif
+}
+
 // x clamped to [-9, 9] on native vectors by MINPS and MAXPS, which return their second operand when
 // either is NaN (Intel SDM Vol. 2B, MINPS), so NaN passes. (Written as selects, GCC emits a compare and
 // a blend for each bound, twice the instructions.)
