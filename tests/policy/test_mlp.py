@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from swarm_evolve import MissionError, policy
+from swarm_evolve import MissionError, _core, policy
 from swarm_evolve.sim import Simulator
 from tests.policy.conftest import observe, NEURAL_SMALL, THREE_AGENTS, mission_tree, numpy_mlp
 
@@ -23,6 +23,38 @@ def test_entities_without_a_policy_share_the_implicit_default(write_tree):
     info = Simulator(write_tree(tree)).policies["default"]
     assert info.layers == policy.DEFAULT_LAYERS and info.activation == "tanh" and info.n_params == 71_003
     assert info.teams == ("blue", "red")
+
+
+def test_tanh_is_within_its_stated_bound():
+    """The policy stage's tanh (engine/dense_math.h: a rational function, clamped at |x| = 9) is within 6 ulp
+    of float64 tanh over its whole range, with FMA or without (a portable build), odd, and passes NaN and
+    the infinities."""
+    rng = np.random.default_rng(3)
+    x = np.concatenate([np.linspace(0, 12, 2_000_001), 10 ** rng.uniform(-30, 1, 500_000)]).astype(np.float32)
+    got = _core._testing.dense_tanh(x).astype(np.float64)
+    want = np.tanh(x.astype(np.float64))
+    ulps = np.abs(got - want) / np.spacing(want.astype(np.float32)).astype(np.float64)
+    assert ulps.max() <= 6
+    assert np.array_equal(_core._testing.dense_tanh(-x), -_core._testing.dense_tanh(x))
+    special = _core._testing.dense_tanh(np.array([np.nan, np.inf, -np.inf, 0.0], np.float32))
+    assert np.isnan(special[0]) and abs(special[1] - 1.0) <= 6 * 2**-24 and special[2] == -special[1]
+    assert special[3] == 0.0
+
+
+@pytest.mark.parametrize("layers", [[102, 8, 3], [102, 24, 3], [102, 200, 200, 50, 3]])
+def test_a_column_gives_the_same_bits_whatever_the_columns_beside_it(write_tree, layers):
+    """Every tile shape (one to a dozen columns, one or more panels) sums each output alike: a column's
+    outputs do not depend on how many columns share the product."""
+    tree = mission_tree(NEURAL_SMALL)
+    tree["policies"] = [{**tree["policies"][0], "layers": layers}]
+    sim = Simulator(write_tree(tree))
+    name = next(iter(sim.policies))
+    rng = np.random.default_rng(6)
+    params = rng.normal(0, 0.5, policy.n_params(layers)).astype(np.float32)
+    x = rng.normal(0, 1, (102, 30)).astype(np.float32)
+    alone = np.concatenate([sim.model.policy_forward(name, params, x[:, j : j + 1]) for j in range(30)], axis=1)
+    for n in range(2, 31):
+        assert np.array_equal(sim.model.policy_forward(name, params, x[:, :n]), alone[:, :n]), n
 
 
 def test_mlp_matches_numpy():

@@ -106,8 +106,8 @@ SWARM_TARGET_BF16 inline __m512bh load_bh(const uint16_t* p) {
 }
 
 // tanh for the bf16 kernels, whose every hidden activation is then rounded to bf16 (relative error up
-// to 2^-9): tanh|x| = (1 - e) / (1 + e), e = exp(-2|x|), |x| capped at 9, as dense_math.h's tanh_vec but
-// cheaper where that precision is not kept: e from a degree-6 Taylor series of 2^f (truncation below
+// to 2^-9): tanh|x| = (1 - e) / (1 + e), e = exp(-2|x|), |x| capped at 9, cheaper than dense_math.h's
+// tanh_vec where that precision is not kept: e from a degree-6 Taylor series of 2^f (truncation below
 // 2e-7 relative at |f ln 2| <= 0.347) scaled by VSCALEFPS, and the division as VRCP14PS (relative
 // error below 2^-14, Intel SDM Vol. 2C, VRCP14PS) refined by one Newton step r (2 - d r). No small-|x|
 // series: near 0 the absolute error stays below 3e-7, far under a bf16 rounding of the outputs.
@@ -374,19 +374,19 @@ void to_bf16_rows(DenseKernel kernel, const float* const* x, int n, int in, int 
 // the arithmetic peak of one core for each kernel, measured rather than taken from a data sheet (the
 // clock under load is what it is). FLOP counts: an fp32 FMA on 16 lanes is 32; VDPBF16PS on 16 lanes
 // 64; TDPBF16PS on 16 x 16 x 32 is 16,384.
-#include <chrono>
+#include "engine/cpu_clock.h"
 
 namespace swarm {
 namespace {
 
+// Timed by this thread's CPU time: time the scheduler gives other processes is not the core's.
 template <typename Body>
 double gflops_for(double seconds, double flops_per_round, Body body) {
-  using Clock = std::chrono::steady_clock;
   long rounds = 1024;
   for (;;) {
-    const auto start = Clock::now();
+    const double start = thread_cpu_seconds();
     body(rounds);
-    const double s = std::chrono::duration<double>(Clock::now() - start).count();
+    const double s = thread_cpu_seconds() - start;
     if (s >= seconds) return flops_per_round * rounds / s * 1e-9;
     rounds *= 2;
   }
