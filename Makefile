@@ -6,7 +6,7 @@ PYTHON ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 BUILD_DEBS := libeigen3-dev libfcl-dev libccd-dev
-TEST_DEBS := chromium
+TEST_DEBS := chromium xvfb
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 
 .PHONY: demo test install debs test-debs test-python clean sanitize portable-test
