@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from PIL import Image, ImageSequence
 
-from browser import Browser, player_state
+from tests.viz.browser import Browser, player_state
 from swarm_evolve.sim import Simulator
 from swarm_evolve.viz import load_replay, render, validate_replay
 from swarm_evolve.viz.scene import build_scene, make_layout
