@@ -6,9 +6,8 @@ pool's process dies, unless the tracker dies with it: killing the whole process 
 a batch scheduler) ends both, and the names stay in /dev/shm until the machine restarts. So each pool
 keeps a record of the names it holds, one small JSON file per pool in RECORDS (kept in /dev/shm itself,
 so records and names share a lifetime), removed when the pool closes; every pool that starts removes
-the names in the records of processes that are gone, and those records. By hand: `swarm-evolve` is
-not running, then `rm -f /dev/shm/psm_* /dev/shm/sem.mp-*` removes every such name of this user
-(docs/training.md, "Cleaning up").
+the names in the records of processes that are gone, and those records. By hand,
+`python -m swarm_evolve.evaluate.leftovers` does the same (docs/training.md, "Cleaning up").
 """
 
 from __future__ import annotations
@@ -96,3 +95,8 @@ def clean_dead() -> list[str]:
         except (OSError, ValueError, KeyError, TypeError):
             continue  # a record being written, or not one of ours: left alone
     return removed
+
+
+if __name__ == "__main__":  # by hand: python -m swarm_evolve.evaluate.leftovers
+    gone = clean_dead()
+    print(f"removed {len(gone)} name(s) left by killed runs" + (f": {', '.join(gone)}" if gone else ""))

@@ -148,7 +148,10 @@ class LocalPool:
         if self._shm is not None:
             del self._board
             self._shm.close()
-            self._shm.unlink()
+            try:
+                self._shm.unlink()
+            except FileNotFoundError:  # removed from outside (by hand); an interrupt must still read as one
+                pass
             self._shm = None
             self._record.remove()
 
