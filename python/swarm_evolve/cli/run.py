@@ -21,7 +21,8 @@ def build_parser() -> Parser:
     parser.add_argument("--json", action="store_true", help="print one JSON object instead of a summary")
     parser.add_argument("--record", metavar="REPLAY.npz", help="save the episode's replay (default: not saved)")
     parser.add_argument("--render", metavar="OUT.gif|.mp4|.html|.acmi",
-                        help="draw the episode, or write it for Tacview (see swarm-replay); with --fps, --every, --size")
+                        help="draw the episode, or write it for Tacview (see swarm-replay); with --fps, --every, --size "
+                             "(default: not drawn)")
     add_drawing_options(parser)
     parser.add_argument("-O", dest="overrides", action="append", default=[], metavar="KEY.PATH=VALUE",
                         help="override a mission value, e.g. -O run.duration=60 (repeatable; default: none)")
