@@ -93,7 +93,8 @@ def build_parser() -> Parser:
     parser.add_argument("--team", help="team whose score is the fitness (default: the one running the policy)")
     parser.add_argument("--init", action="append", metavar="[TEAM=]POLICY.npz",
                         help="start from this policy or member file (e.g. a best.npz); with --coevolve, "
-                             "TEAM=FILE, once per team that does not start from scratch")
+                             "TEAM=FILE, once per team that does not start from scratch (default: none, so every "
+                             "side starts from its layout's seeded initialisation)")
     parser.add_argument("--option", action="append", default=[], metavar="KEY=VALUE",
                         help="algorithm option, e.g. --option elite_frac=0.1 (repeatable; defaults below)")
     coevolve = parser.add_argument_group("co-evolution", "train both teams' policies at once (paper Sec. IV-B)")
