@@ -65,7 +65,7 @@ def trainer_summary(trainer, resuming: bool = False) -> str:
 def coevolver_summary(coevolver, resuming: bool = False) -> str:
     """A co-evolution run: both teams' networks and sizes, the shared algorithm, the opponent pool."""
     config, pool = coevolver.config.train, coevolver.config.pool
-    trains = "; ".join(f"team {t}: {coevolver.layouts[t].describe()}" for t in coevolver.teams)
+    trains = "; ".join(f"team {side.team}: {side.layout.describe()}" for side in coevolver.sides)
     pool_line = (f"  pool       p {pool.prob:g}, a snapshot every {pool.every} iterations, {pool.size} kept, "
                  f"{pool.sampling} sampling" if pool.prob > 0 else "  pool       none (each plays the other's "
                                                                      "current samples)")
