@@ -353,7 +353,10 @@ def test_cli_coevolve_shows_both_teams_and_ends_with_their_files(tmp_path):
     assert len(progress) == 2 and all("blue: best" in line and " | red: best" in line for line in progress)
     assert all(line.count("  win ") == 2 for line in progress), progress
     rows = {t: [json.loads(line) for line in (out / t / "metrics.jsonl").read_text().splitlines()] for t in TEAMS}
-    blue, red = done.stdout.strip().splitlines()
+    *summary, blue, red = done.stdout.strip().splitlines()  # the start-up summary first (#32 §2), then a line per team
+    assert summary[0] == "swarm-evolve: co-evolution"
+    trains = next(line for line in summary if line.startswith("  trains"))
+    assert "team blue: " in trains and "; team red: " in trains, trains
     for team, line in (("blue", blue), ("red", red)):
         last = rows[team][-1]
         assert line.startswith(f"{team}: iteration 2, train median {last['train_median']:.4g}, win rate "
