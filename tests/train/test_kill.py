@@ -161,7 +161,9 @@ def test_random_kills_of_swarm_evolve_resume_bit_for_bit_and_leave_no_workers(tm
 def test_sigterm_stops_workers_and_frees_shared_memory(tmp_path, sig):
     # Far more iterations than the test waits for, so the signal always finds the run still going.
     main, workers, shared = start_and_signal(tmp_path / "run", None, sig, "--iterations", "100000")
-    assert workers and shared and main.returncode == 130 and "interrupted" in main.stderr.read()
+    stderr = main.stderr.read()
+    assert workers and shared, (workers, shared)
+    assert main.returncode == 130 and "interrupted" in stderr, (main.returncode, stderr)  # the child's own account
     assert wait_gone(workers, 5.0) == []
     assert not [n for n in shared if os.path.exists(f"/dev/shm/{n}")]  # freed by the run, not the tracker
 
