@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import copy
 import os
+import shutil
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -86,7 +88,12 @@ def ray_cluster():
 
         warnings.warn("no network namespace for the test Ray cluster: it listens on this machine's interfaces")
     path = os.pathsep.join(p for p in (str(REPO), os.environ.get("PYTHONPATH")) if p)
-    ray.init(num_cpus=2, _node_ip_address="127.0.0.1", include_dashboard=False, logging_level="ERROR",
-             object_store_memory=100 * 2**20, runtime_env={"env_vars": {"PYTHONPATH": path}})
+    # A new instance of its own (address "local", its own session folder): with no address, ray.init joins
+    # a cluster already running on this machine, whose end would then end this test session too.
+    temp_dir = tempfile.mkdtemp(prefix="ray-", dir="/tmp")  # short: Ray's socket paths must fit 107 bytes
+    ray.init(address="local", num_cpus=2, _node_ip_address="127.0.0.1", include_dashboard=False,
+             logging_level="ERROR", object_store_memory=100 * 2**20, _temp_dir=temp_dir,
+             runtime_env={"env_vars": {"PYTHONPATH": path}})
     yield ray
     ray.shutdown()
+    shutil.rmtree(temp_dir, ignore_errors=True)
