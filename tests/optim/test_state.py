@@ -8,6 +8,7 @@ CASES = {
     "es": dict(sigma=lambda k: max(0.5 * 0.9**k, 0.01), lr=lambda k: 0.05 * 0.9**k, weight_decay=1e-3),
     "cem": dict(sigma=np.linspace(0.2, 1.0, 20), lr=0.7, extra_std=lambda k: 0.1 / (k + 1)),
     "gass": dict(sigma=0.5, lr=0.8, lr_decay=0.3, population_growth=0.4),
+    "ga": dict(sigma=0.3, lr=0.25, candidates=2),  # its seed chains grow each generation
 }
 
 

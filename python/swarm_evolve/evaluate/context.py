@@ -13,9 +13,10 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from swarm_evolve.evaluate.jobs import Distribution, EpisodeJob, ExplicitMember, SampleResult, SeededMember
+from swarm_evolve.evaluate.jobs import (ChainMember, Distribution, EpisodeJob, ExplicitMember, SampleResult,
+                                        SeededMember)
 from swarm_evolve.layout import Layout, WeightBlock
-from swarm_evolve.optim import make_member
+from swarm_evolve.optim import make_chain_member, make_member
 
 
 # Episodes one rollout runs in lockstep, whatever a task carries: past about 16 the batch's observations and
@@ -54,6 +55,8 @@ class EvaluationContext:
         distribution = self.distributions.get(side)
         if distribution is None:
             raise ValueError(f"side '{side}' has no published distribution to rebuild a seeded member from")
+        if isinstance(member, ChainMember):
+            return make_chain_member(distribution.centre, distribution.sigma, member.chain)
         if member.sign == 0.0:
             return distribution.centre
         return make_member(distribution.centre, distribution.sigma, member.noise_seed, member.sign)
@@ -119,7 +122,7 @@ def check_jobs(sides: Mapping[str, Layout], jobs, distributions: Mapping[str, Di
         for side, member in ((job.side, job.member), *((o.side, o.member) for o in job.opponents)):
             if side not in sides:
                 raise ValueError(f"job {job.index}: unknown side '{side}'; expected one of {', '.join(sides)}")
-            if isinstance(member, SeededMember) and side not in distributions:
+            if isinstance(member, (SeededMember, ChainMember)) and side not in distributions:
                 raise ValueError(f"job {job.index}: a seeded member of side '{side}' needs its distribution "
                                  f"published with the jobs")
             if isinstance(member, ExplicitMember) and np.shape(member.vector) != (sides[side].size,):

@@ -1,7 +1,8 @@
 """What an evaluator is asked to run and what it returns.
 
 A member is either rebuilt from a noise seed against its side's published search distribution
-(centre + σ ⊙ (sign · ε(seed)), mirrored pairs share a seed with opposite signs) or given explicitly.
+(centre + σ ⊙ (sign · ε(seed)), mirrored pairs share a seed with opposite signs), rebuilt from a GA
+genome's chain of seeds against the same centre and σ (centre + Σ_j σ ⊙ ε(seed_j)), or given explicitly.
 A side is a named layout (`EvaluationContext.sides`): the team being trained, or for co-evolution each
 team. A job's member fills its side's blocks; its opponents fill theirs.
 """
@@ -11,6 +12,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from swarm_evolve.optim import ChainPopulation
 
 
 @dataclass(frozen=True)
@@ -28,11 +31,16 @@ class SeededMember:
 
 
 @dataclass(frozen=True)
+class ChainMember:
+    chain: tuple[int, ...]  # a GA genome's mutation seeds, applied to the centre in order (optim/ga.py)
+
+
+@dataclass(frozen=True)
 class ExplicitMember:
     vector: np.ndarray  # float64, the side's layout size
 
 
-Member = SeededMember | ExplicitMember
+Member = SeededMember | ChainMember | ExplicitMember
 
 
 @dataclass(frozen=True)
@@ -74,6 +82,8 @@ def population_jobs(population, seeds: list[list[int]], side: str) -> list[Episo
 
 def population_members(population) -> list[Member]:
     """The members of an optimizer's population as jobs carry them."""
+    if isinstance(population, ChainPopulation):
+        return [ChainMember(chain) for chain in population.chains]
     if population.seeded:
         return [SeededMember(int(s), float(sign)) for s, sign in zip(population.noise_seeds, population.signs)]
     return [ExplicitMember(population.explicit_members[i]) for i in range(len(population))]

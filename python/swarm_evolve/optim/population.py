@@ -30,6 +30,16 @@ def make_member(center: np.ndarray, sigma: np.ndarray | float, seed: int, sign: 
     return center + sigma * (np.float64(sign) * make_noise(seed, center.size))
 
 
+def make_chain_member(origin: np.ndarray, sigma: np.ndarray | float, chain) -> np.ndarray:
+    """θ = θ_0 + Σ_j σ ⊙ ε(seed_j), one mutation per seed of the chain, in chain order (the Deep GA's
+    encoding, Such et al. 2017 Sec. 3): what a worker calls to rebuild a GA genome from its seeds."""
+    theta = np.asarray(origin, dtype=np.float64).copy()
+    sigma = np.asarray(sigma, dtype=np.float64)
+    for seed in chain:
+        theta = theta + sigma * make_noise(seed, theta.size)
+    return theta
+
+
 @dataclass(eq=False)
 class Population:
     """One generation: the sampling center and scale plus one (noise seed, sign) pair per member."""
@@ -164,3 +174,35 @@ class ExplicitPopulation(Population):
 
     def members(self) -> np.ndarray:
         return self.explicit_members.copy()
+
+
+@dataclass(eq=False)
+class ChainPopulation(Population):
+    """A genetic algorithm's generation: member i is its chain of mutation seeds applied to the origin
+    ``center`` (``make_chain_member``), so workers receive seed chains, never vectors.
+
+    ``noise_seeds`` hold each chain's last seed (0 for the empty chain) and carry no meaning of their own;
+    the noise-sum methods of ``Population`` do not apply to it."""
+
+    chains: tuple = ()
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        self.chains = tuple(tuple(int(s) for s in chain) for chain in self.chains)
+        if len(self.chains) != len(self):
+            raise ValueError(f"chains has {len(self.chains)} entries but the population has {len(self)} members")
+
+    def noise_matrix(self) -> np.ndarray:
+        raise TypeError("a GA population has no noise matrix; rebuild members with member(i)")
+
+    def seed_groups(self):
+        raise TypeError("a GA population has no per-member noise; rebuild members with member(i)")
+
+    def noise(self, i: int) -> np.ndarray:
+        raise TypeError("a GA population has no per-member noise; rebuild members with member(i)")
+
+    def member(self, i: int) -> np.ndarray:
+        return make_chain_member(self.center, self.sigma, self.chains[i])
+
+    def members(self) -> np.ndarray:
+        return np.stack([self.member(i) for i in range(len(self))])

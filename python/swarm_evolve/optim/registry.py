@@ -10,10 +10,11 @@ import numpy as np
 from .base import Optimizer
 from .cem import CEM
 from .es import ES
+from .ga import GA
 from .gass import GASS
 from .sep_cma import SepCMA
 
-OPTIMIZERS: dict[str, type[Optimizer]] = {"es": ES, "cem": CEM, "gass": GASS}
+OPTIMIZERS: dict[str, type[Optimizer]] = {"es": ES, "cem": CEM, "gass": GASS, "ga": GA}
 
 # pycma is optional; without it the sep-CMA-ES baseline is simply not offered.
 if importlib.util.find_spec("cma") is not None:

@@ -13,6 +13,7 @@ from __future__ import annotations
 import inspect
 
 from swarm_evolve.layout import Layout, WeightBlock
+from swarm_evolve.mission.schema import BLOCK_ALGOS
 from swarm_evolve.optim import OPTIMIZERS, Optimizer, make_optimizer
 from swarm_evolve.optim.blockwise import Blockwise
 from swarm_evolve.train.config import ConfigError, TrainConfig
@@ -50,6 +51,9 @@ def make_run_optimizer(layout: Layout, x0, mission_blocks, config: TrainConfig) 
     settings = block_settings(layout, mission_blocks, config)
     if not settings:
         return _make(config.algo, x0, config.population, config.sigma, config.lr, config.options, config.algo)
+    if config.algo not in BLOCK_ALGOS:  # the GA's and sep-CMA's members are not one seed per member
+        raise ConfigError(f"blocks: per-block optimizers need the run's algo to be one of {', '.join(BLOCK_ALGOS)}, "
+                          f"got {config.algo}")
     mirrored = config.options.get("mirrored", _default_mirrored(config.algo))
     parts, start = [], 0
     for block in layout.blocks:
