@@ -63,14 +63,14 @@ def build_parser() -> Parser:
     parser.add_argument("--out", metavar="FOLDER", help="run folder, e.g. runs/NAME (required: here or in --config)")
     parser.add_argument("--config", help="YAML file with the same keys as these options (options override it; "
                                          "default: none)")
-    parser.add_argument("--algo", choices=["es", "cem", "gass", "ga", "sep_cma"], help=f"optimizer ({_default('algo')})")
+    parser.add_argument("--algo", choices=["es", "cem", "gass", "ga", "ns_es", "nsr_es", "sep_cma"], help=f"optimizer ({_default('algo')})")
     parser.add_argument("--iterations", type=int, help=f"total iterations, also when resuming "
                                                        f"({_default('iterations')})")
     parser.add_argument("--population", type=int, help=f"samples per iteration N ({_default('population')})")
     parser.add_argument("--sigma", type=float,
                         help=f"sampling standard deviation, initial for cem and gass; ga: mutation power "
                              f"(default: {_defaults('sigma')})")
-    parser.add_argument("--lr", type=float, help=f"es: Adam step; cem: smoothing s in (0, 1]; gass: natural-gradient "
+    parser.add_argument("--lr", type=float, help=f"es, ns_es, nsr_es: Adam step; cem: smoothing s in (0, 1]; gass: natural-gradient "
                                                  f"step; ga: truncation fraction T/N in (0, 1]; sep_cma: mean rate "
                                                  f"(default: {_defaults('lr')})")
     parser.add_argument("--workers", type=int, help=workers_help())

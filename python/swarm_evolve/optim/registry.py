@@ -12,9 +12,10 @@ from .cem import CEM
 from .es import ES
 from .ga import GA
 from .gass import GASS
+from .novelty import NSES, NSRES
 from .sep_cma import SepCMA
 
-OPTIMIZERS: dict[str, type[Optimizer]] = {"es": ES, "cem": CEM, "gass": GASS, "ga": GA}
+OPTIMIZERS: dict[str, type[Optimizer]] = {"es": ES, "cem": CEM, "gass": GASS, "ga": GA, "ns_es": NSES, "nsr_es": NSRES}
 
 # pycma is optional; without it the sep-CMA-ES baseline is simply not offered.
 if importlib.util.find_spec("cma") is not None:

@@ -21,6 +21,7 @@ from swarm_evolve.evaluate import (EpisodeJob, Evaluator, ExplicitMember, Oppone
 from swarm_evolve.layout import Layout
 from swarm_evolve.mission import load_mission
 from swarm_evolve.mission.dump import content_hash, dump_yaml
+from swarm_evolve.optim.behaviour import behaviour_matrix
 from swarm_evolve.sim import PolicyInfo, Simulator
 from swarm_evolve.train import run_folder as rf
 from swarm_evolve.train.blocks import make_run_optimizer
@@ -297,7 +298,14 @@ class Training:
             scores = [None if results[j] is None else results[j].mean_score(t) for j in games.scored_by[t]]
             fitness[t] = np.array([f for f in scores if f is not None])
             before[t] = side.optimizer.mean.copy()
-            updates[t] = side.optimizer.tell(populations[t], told_fitness(scores, side.optimizer.mirrored))
+            told = told_fitness(scores, side.optimizer.mirrored)
+            # The novelty-seeking optimizers (optim/novelty.py) are also told what each sample did.
+            behaviour = getattr(side.optimizer, "behaviour", None)
+            if behaviour is None:
+                updates[t] = side.optimizer.tell(populations[t], told)
+            else:
+                scored = [results[j] for j in games.scored_by[t]]
+                updates[t] = side.optimizer.tell(populations[t], told, behaviour=behaviour_matrix(behaviour, scored, t))
         updated = time.perf_counter()
         self.pairing.told(games, results)
         episodes = sum(len(job.seeds) for job, result in zip(games.jobs, results) if result is not None)
