@@ -138,7 +138,7 @@ def test_the_outcome_behaviour_is_per_agent_counts_averaged_over_episodes():
 
 @pytest.mark.parametrize("options, fragment", [(dict(behaviour="position"), "behaviour must be one of"),
                                                (dict(agents=0), "agents"), (dict(k=0), "k must"),
-                                               (dict(mirrored=False), "mirrored")])
+                                               (dict(mirrored=False), "unknown option")])
 def test_bad_options_are_refused(options, fragment):
     with pytest.raises(ValueError, match=fragment):
         make_optimizer("nsr_es", START, population=4, sigma=0.5, lr=0.3, **options)

@@ -72,6 +72,7 @@ class NoveltyES(Optimizer):
     """The meta-population shared by NS-ES and NSR-ES; ``reward_weight`` is 0 for NS-ES and ½ for NSR-ES."""
 
     name = "novelty"
+    mirrored = True  # always: the members are mirrored pairs (ε, −ε), as ES's
     reward_weight = 0.0
     DEFAULTS = {"sigma": 0.01, "lr": 0.01}  # ES's, untuned for novelty search (docs/tuning.md)
 
@@ -85,13 +86,10 @@ class NoveltyES(Optimizer):
         agents: int = 3,
         k: int = 10,
         behaviour: str = "outcome",
-        mirrored: bool = True,
         **unknown: object,
     ) -> None:
         reject_unknown(type(self), unknown)
         mean = check_x0(x0)
-        if mirrored is not True:
-            raise ValueError("mirrored must be True: NS-ES and NSR-ES sample mirrored pairs (ε, −ε)")
         self.population = check_population(population, mirrored=True)
         sigma = check_number("sigma", sigma, low=0.0, low_inclusive=False)
         self.lr = check_number("lr", lr, low=0.0, low_inclusive=False)
