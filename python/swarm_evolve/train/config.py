@@ -42,7 +42,7 @@ class TrainConfig:
     iterations: int = 100
     population: int = 300           # N (the paper's, Sec. IV-A)
     sigma: float | None = None      # σ; None: the algorithm's default (its class's DEFAULTS)
-    lr: float | None = None         # α for ES (NS-, NSR-ES), smoothing for CEM, step for GASS, T/N for GA; None: default
+    lr: float | None = None         # ES's (and NS/NSR-ES's) α, CEM's smoothing, GASS's step, GA's T/N; None: default
     workers: int = field(default_factory=machine_cores)
     seed: int = 0                   # the run seed: every noise and episode seed derives from it
     episodes_per_sample: int = 1    # m
