@@ -42,7 +42,9 @@ def test_the_train_subcommand_refuses_abbreviations_too(tmp_path):
 BENCHMARK_ARGS = {"learning": ["small"]}
 
 
-@pytest.mark.parametrize("script", sorted(p.stem for p in BENCHMARKS.glob("*.py") if p.stem != "bench_cli"))
+# Every script, not the modules they share (bench_cli, cpu_timing), which have no command line of their own.
+@pytest.mark.parametrize("script", sorted(p.stem for p in BENCHMARKS.glob("*.py")
+                                          if 'if __name__ == "__main__"' in p.read_text()))
 def test_every_benchmark_script_refuses_an_abbreviated_flag(script):
     # `--hel` abbreviates --help: argparse's default would print the help and exit 0.
     done = subprocess.run([sys.executable, str(BENCHMARKS / f"{script}.py"), *BENCHMARK_ARGS.get(script, []), "--hel"],
