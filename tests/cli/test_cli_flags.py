@@ -87,4 +87,4 @@ def test_quiet_hides_the_summary(tmp_path):
     done = train(tmp_path / "run", "--quiet")
     assert done.returncode == 0, done.stderr
     assert done.stdout.splitlines() == [done.stdout.splitlines()[-1]]
-    assert done.stdout.startswith("iteration 1: train median")
+    assert done.stdout.startswith("iteration 1, train median")
