@@ -31,7 +31,7 @@ std::vector<PluginConfig> to_plugins(const py::handle& h) {
 }
 
 // One value of a field, by its member's type: plugins as {name, params}, plugin names as a list of names
-// (their parameters at their defaults), sections by their own table, everything else as pybind11 casts it.
+// (their parameters at their defaults), plugin chains as lists of plugins, sections by their own table, everything else as pybind11 casts it.
 template <typename T>
 void read(const py::handle& h, T& out) {
   out = h.cast<T>();
@@ -40,6 +40,10 @@ void read(const py::handle& h, PluginConfig& out) { out = to_plugin(h); }
 void read(const py::handle& h, std::vector<PluginConfig>& out) {
   out.clear();
   for (const std::string& name : h.cast<std::vector<std::string>>()) out.push_back({name, {}});
+}
+void read(const py::handle& h, PluginChain& out) {
+  out.plugins.clear();
+  for (auto item : py::reinterpret_borrow<py::iterable>(h)) out.plugins.push_back(to_plugin(item));
 }
 void read(const py::handle& h, SpawnConfig& out) { fill(out, h); }
 
@@ -73,7 +77,8 @@ std::vector<Config> filled_list(const py::handle& from) {
 }
 
 // A value for Python: sequences as tuples (the spec's immutable form, equal to what the validator builds),
-// an optional plugin slot left empty as None, plugin names as their names, sections as dicts.
+// an optional plugin slot left empty as None, plugin names as their names, a plugin chain as a tuple of
+// plugins, sections as dicts.
 template <typename Config>
 py::dict as_python(const Config& config);
 
@@ -100,6 +105,11 @@ py::object value(const std::vector<PluginConfig>& v) {
   py::tuple names(v.size());
   for (size_t i = 0; i < v.size(); ++i) names[i] = v[i].name;
   return names;
+}
+py::object value(const PluginChain& v) {
+  py::tuple plugins(v.plugins.size());
+  for (size_t i = 0; i < v.plugins.size(); ++i) plugins[i] = value(v.plugins[i]);
+  return plugins;
 }
 py::object value(const SpawnConfig& v) { return as_python(v); }
 
@@ -148,7 +158,8 @@ py::list schema_of() {
     row["doc"] = f.doc;
     row["choices"] = py::tuple(py::cast(f.choices));
     const bool names_plugins = std::holds_alternative<PluginConfig Config::*>(f.member) ||
-                               std::holds_alternative<std::vector<PluginConfig> Config::*>(f.member);
+                               std::holds_alternative<std::vector<PluginConfig> Config::*>(f.member) ||
+                               std::holds_alternative<PluginChain Config::*>(f.member);
     row["plugin_kind"] = names_plugins ? plugin_kind_name(f.plugin_kind) : "";
     row["in_file"] = f.in_file;
     row["sub"] = std::visit([](auto member) { return sub_rows(member); }, f.member);

@@ -3,6 +3,7 @@
 // zero-copy numpy views of its columns; a Rollout runs many episodes in lockstep with the GIL released.
 #include "model.h"
 
+#include <algorithm>
 #include <cstring>
 #include <memory>
 
@@ -69,23 +70,30 @@ class WeightIds {
   std::vector<std::pair<const float*, uint64_t>> seen_;
 };
 
-// The plugin slots of an entity group (GroupConfig's plugin fields), which a gain may name.
+// The plugin slots of an entity group (GroupConfig's plugin fields), which a gain may name; the safety
+// chain's plugins as safety (the first), safety[1], safety[2], ...
 constexpr PluginKind kSlots[] = {PluginKind::Motion, PluginKind::Controller, PluginKind::Autonomy,
                                  PluginKind::Safety, PluginKind::Weapon};
 
 std::vector<TunedParam> tuned_params(const std::vector<Gain>& gains) {
   std::vector<TunedParam> out;
   for (const auto& [entity, slot, name, value] : gains) {
-    TunedParam p{entity, PluginKind::Motion, name, value};
+    TunedParam p{entity, PluginKind::Motion, 0, name, value};
     bool known = false;
     std::string slots;
+    const std::string chain = std::string(plugin_kind_name(PluginKind::Safety)) + "[";
+    if (slot.size() > chain.size() + 1 && slot.compare(0, chain.size(), chain) == 0 && slot.back() == ']') {
+      const std::string digits = slot.substr(chain.size(), slot.size() - chain.size() - 1);
+      if (digits.size() <= 6 && std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+        p.slot = PluginKind::Safety, p.index = std::stoi(digits), known = true;
+    }
     for (PluginKind kind : kSlots) {
       if (slot == plugin_kind_name(kind)) p.slot = kind, known = true;
       slots += (slots.empty() ? "" : ", ") + std::string(plugin_kind_name(kind));
     }
     if (!known)
       throw std::invalid_argument("entities[" + std::to_string(entity) + "]." + slot + "." + name + ": '" + slot +
-                                  "' is not a plugin slot (" + slots + ")");
+                                  "' is not a plugin slot (" + slots + ", safety[1], ...)");
     out.push_back(std::move(p));
   }
   return out;

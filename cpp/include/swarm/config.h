@@ -34,6 +34,12 @@ struct PluginConfig {
   ParamValues params;
 };
 
+// Plugins of one kind applied in order, each to what the one before produced (SCRIMMAGE stacks autonomies
+// so): a slot a mission fills with one plugin or a list of them. Empty: none.
+struct PluginChain {
+  std::vector<PluginConfig> plugins;
+};
+
 struct TeamConfig {
   std::string name;
   Rgb colour{128, 128, 128};
@@ -87,7 +93,7 @@ struct GroupConfig {
   PluginConfig motion;
   PluginConfig controller;
   PluginConfig autonomy;
-  PluginConfig safety;  // empty name: none
+  PluginChain safety;  // applied in order; empty: none
   PluginConfig weapon;  // empty name: unarmed
   std::string policy;  // name of a policy block, for autonomies that run one
 };
@@ -109,7 +115,7 @@ inline const FieldTable<GroupConfig>& fields<GroupConfig>() {
       F("motion", &GroupConfig::motion).plugin(PluginKind::Motion).required(),
       F("controller", &GroupConfig::controller, "default: the motion model's own").plugin(PluginKind::Controller),
       F("autonomy", &GroupConfig::autonomy).plugin(PluginKind::Autonomy).required(),
-      F("safety", &GroupConfig::safety, "default: none").plugin(PluginKind::Safety),
+      F("safety", &GroupConfig::safety, "one plugin or a list, applied in order; default: none").plugin(PluginKind::Safety),
       F("weapon", &GroupConfig::weapon, "default: unarmed").plugin(PluginKind::Weapon),
       F("policy", &GroupConfig::policy, "name of a policy block"),
   };

@@ -105,7 +105,8 @@ enum StageId { kStageSense, kStagePolicy, kStageAutonomy, kStageSafety, kStageCo
 struct GroupPlugins {
   const Controller* controller = nullptr;
   const Autonomy* autonomy = nullptr;
-  const Safety* safety = nullptr;  // may be null
+  // The safety chain, in order. Sized when the Data is made (or a member's values set), never in a step.
+  std::vector<const Safety*> safety;
   const Weapon* weapon = nullptr;  // may be null
 };
 

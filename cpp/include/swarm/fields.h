@@ -17,6 +17,7 @@
 namespace swarm {
 
 struct PluginConfig;
+struct PluginChain;
 struct SpawnConfig;
 
 using Vec3 = std::array<double, 3>;
@@ -25,14 +26,16 @@ using Interval = std::array<double, 2>;  // lo, hi
 
 // The member a field fills. Its C++ type is the field's kind, named by kFieldKinds in the same order:
 // how the mission writes the value and how Python checks it (names: plugins by name, without
-// parameters; section: a nested mapping with a table of its own).
+// parameters; section: a nested mapping with a table of its own; plugins: one plugin or a list of them,
+// applied in order).
 template <typename Config>
 using FieldMember = std::variant<double Config::*, int Config::*, uint64_t Config::*, std::string Config::*,
                                  std::vector<std::string> Config::*, Vec3 Config::*, Rgb Config::*,
                                  Interval Config::*, std::vector<int> Config::*, PluginConfig Config::*,
-                                 std::vector<PluginConfig> Config::*, SpawnConfig Config::*>;
-constexpr const char* kFieldKinds[] = {"float", "int",    "seed",   "str",    "strs",  "vec3",
-                                       "colour", "interval", "layers", "plugin", "names", "section"};
+                                 std::vector<PluginConfig> Config::*, SpawnConfig Config::*,
+                                 PluginChain Config::*>;
+constexpr const char* kFieldKinds[] = {"float",  "int",    "seed",  "str",   "strs",    "vec3",   "colour",
+                                       "interval", "layers", "plugin", "names", "section", "plugins"};
 
 // A bound as large as this is none (the plugin parameter tables' convention, params.h).
 constexpr double kUnbounded = 1e300;
@@ -74,7 +77,7 @@ struct Field {
   double max = kUnbounded;
   bool is_required = false;
   std::vector<std::string> choices;  // str fields: the values allowed
-  PluginKind plugin_kind = PluginKind::Motion;  // plugin and names fields: the kind they name
+  PluginKind plugin_kind = PluginKind::Motion;  // plugin, plugins and names fields: the kind they name
   bool in_file = true;
 };
 

@@ -46,11 +46,12 @@ struct Group {
   std::unique_ptr<const MotionModel> motion;
   std::unique_ptr<const Controller> controller;
   std::unique_ptr<const Autonomy> autonomy;
-  std::unique_ptr<const Safety> safety;  // may be null
+  std::vector<std::unique_ptr<const Safety>> safety;  // applied in this order; may be empty
   std::unique_ptr<const Weapon> weapon;  // may be null
-  // What the four per-step plugins above were built from: an episode given a member's tunable values
+  // What the per-step plugins above were built from: an episode given a member's tunable values
   // rebuilds one of them with those values, for itself alone (swarm/tuning.h).
-  PluginConfig controller_config, autonomy_config, safety_config, weapon_config;
+  PluginConfig controller_config, autonomy_config, weapon_config;
+  std::vector<PluginConfig> safety_config;  // one per safety plugin, in order
   // Set for autonomies that observe (Autonomy::observes): the sense stage writes their agents'
   // observations, seen to sensor_range (m; 0 = unlimited); and for those that run a network, which one.
   bool observes = false;

@@ -15,12 +15,13 @@ namespace swarm {
 struct TunedParam {
   int group = 0;                            // the entity group, the mission's entities[group]
   PluginKind slot = PluginKind::Controller;  // Controller, Autonomy, Safety or Weapon
+  int index = 0;                            // which plugin of the group's safety chain (0: the first)
   std::string name;                         // a parameter that the plugin's table marks tunable
   double value = 0.0;                       // physical units, within the table's bounds
 };
 
 // Replaces the values `data` had: groups and slots not named run the Model's plugins again. Throws
-// std::invalid_argument naming entities[group].slot.name when a value is not a finite, in-bounds value of
+// std::invalid_argument naming entities[group].slot.name (slot: safety[index] past the first) when a value is not a finite, in-bounds value of
 // a tunable parameter of that group's plugin, and then leaves `data` as it was.
 void set_tuned_params(const Model& model, Data& data, const std::vector<TunedParam>& params);
 

@@ -58,11 +58,11 @@ void add_group(Model& model, const GroupConfig& g) {
   group.observes = group.autonomy->observes();
   group.sensor_range = group.autonomy->sensor_range();
   if (group.autonomy->runs_policy()) group.policy = resolve_policy(model, g.policy);
-  if (!g.safety.name.empty()) group.safety = instantiate<Safety>(PluginKind::Safety, g.safety);
+  for (const PluginConfig& s : g.safety.plugins) group.safety.push_back(instantiate<Safety>(PluginKind::Safety, s));
   if (!g.weapon.name.empty()) group.weapon = instantiate<Weapon>(PluginKind::Weapon, g.weapon);
   group.controller_config = g.controller;
   group.autonomy_config = g.autonomy;
-  group.safety_config = g.safety;
+  group.safety_config = g.safety.plugins;
   group.weapon_config = g.weapon;
 
   model.n_agent = group.end;
@@ -157,7 +157,7 @@ std::shared_ptr<const Model> compile(const MissionConfig& config) {
   order_entries(*model);
   link_policies(*model);
   for (const Group& g : model->groups) {
-    const bool queries = g.autonomy->uses_neighbours() || (g.safety && g.safety->uses_neighbours()) ||
+    const bool queries = g.autonomy->uses_neighbours() || std::any_of(g.safety.begin(), g.safety.end(), [](const auto& s) { return s->uses_neighbours(); }) ||
                          (g.weapon && g.weapon->uses_neighbours());
     model->needs_sensing = model->needs_sensing || (queries && g.end > g.begin);
   }

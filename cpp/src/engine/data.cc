@@ -42,7 +42,11 @@ Data make_data(const Model& m) {
 
 std::vector<GroupPlugins> model_plugins(const Model& m) {
   std::vector<GroupPlugins> plugins;
-  for (const Group& g : m.groups) plugins.push_back({g.controller.get(), g.autonomy.get(), g.safety.get(), g.weapon.get()});
+  for (const Group& g : m.groups) {
+    GroupPlugins p{g.controller.get(), g.autonomy.get(), {}, g.weapon.get()};
+    for (const auto& s : g.safety) p.safety.push_back(s.get());
+    plugins.push_back(std::move(p));
+  }
   return plugins;
 }
 

@@ -18,7 +18,8 @@ void autonomy_stage(const Model& m, Data& d) {
 
 void safety_stage(const Model& m, Data& d) {
   for (size_t k = 0; k < m.groups.size(); ++k)
-    if (const Safety* safety = d.plugins[k].safety) safety->filter(m, d, m.groups[k].begin, m.groups[k].end);
+    // Each plugin filters the command the one before it left (the mission's order).
+    for (const Safety* safety : d.plugins[k].safety) safety->filter(m, d, m.groups[k].begin, m.groups[k].end);
 }
 
 void weapon_stage(const Model& m, Data& d) {

@@ -4,6 +4,7 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 #include "engine/instantiate.h"
@@ -19,15 +20,26 @@ std::string number(double x) {
 }
 
 // entities[group].slot, and .name after it when given: how messages name a plugin or one of its values.
-std::string where(int group, PluginKind slot, const std::string& name = "") {
-  return "entities[" + std::to_string(group) + "]." + plugin_kind_name(slot) + (name.empty() ? "" : "." + name);
+// The safety chain's first plugin is plain `safety`, as a mission with one safety plugin names it.
+std::string where(int group, PluginKind slot, int index, const std::string& name = "") {
+  return "entities[" + std::to_string(group) + "]." + plugin_kind_name(slot) +
+         (index > 0 ? "[" + std::to_string(index) + "]" : "") + (name.empty() ? "" : "." + name);
 }
 
-const PluginConfig& config_of(const Group& g, PluginKind slot, const std::string& at) {
+const PluginConfig& config_of(const Group& g, PluginKind slot, int index, const std::string& at) {
+  static const PluginConfig none;
+  if (slot != PluginKind::Safety && index != 0)
+    throw std::invalid_argument(at + ": only the safety slot holds several plugins");
   switch (slot) {
     case PluginKind::Controller: return g.controller_config;
     case PluginKind::Autonomy: return g.autonomy_config;
-    case PluginKind::Safety: return g.safety_config;
+    case PluginKind::Safety:
+      if (index < 0 || index >= static_cast<int>(g.safety_config.size())) {
+        if (index == 0) return none;  // check_tunable names it: the group has no safety plugin
+        throw std::invalid_argument(at + ": the group has " + std::to_string(g.safety_config.size()) +
+                                    " safety plugins (safety, safety[1], ...)");
+      }
+      return g.safety_config[index];
     case PluginKind::Weapon: return g.weapon_config;
     default: throw std::invalid_argument(at + ": only controller, autonomy, safety and weapon plugins are tunable");
   }
@@ -66,14 +78,14 @@ void check_shape(bool same, const std::string& group_slot) {
 
 void set_tuned_params(const Model& m, Data& d, const std::vector<TunedParam>& params) {
   if (params.empty() && d.tuned.empty()) return;  // the usual episode: nothing to undo
-  std::map<std::pair<int, PluginKind>, ParamValues> values;  // per tuned plugin: its configuration's values
+  std::map<std::tuple<int, PluginKind, int>, ParamValues> values;  // per tuned plugin: its configuration's values
   for (const TunedParam& p : params) {
-    const std::string at = where(p.group, p.slot, p.name);
+    const std::string at = where(p.group, p.slot, p.index, p.name);
     if (p.group < 0 || p.group >= static_cast<int>(m.groups.size()))
       throw std::invalid_argument(at + ": the mission has " + std::to_string(m.groups.size()) + " entity groups");
-    const PluginConfig& config = config_of(m.groups[p.group], p.slot, at);
+    const PluginConfig& config = config_of(m.groups[p.group], p.slot, p.index, at);
     check_tunable(config, p.slot, p, at);
-    ParamValues& given = values[{p.group, p.slot}];
+    ParamValues& given = values[{p.group, p.slot, p.index}];
     if (given.empty()) given = config.params;
     given[p.name] = {p.value};
   }
@@ -81,10 +93,10 @@ void set_tuned_params(const Model& m, Data& d, const std::vector<TunedParam>& pa
   std::vector<GroupPlugins> plugins = model_plugins(m);
   std::vector<std::shared_ptr<const Plugin>> tuned;
   for (auto& [key, given] : values) {
-    const auto [group, slot] = key;
+    const auto [group, slot, index] = key;
     const Group& g = m.groups[group];
-    const PluginConfig config{config_of(g, slot, "").name, std::move(given)};
-    const std::string at = where(group, slot);
+    const PluginConfig config{config_of(g, slot, index, "").name, std::move(given)};
+    const std::string at = where(group, slot, index);
     GroupPlugins& out = plugins[group];
     if (slot == PluginKind::Controller) {
       std::shared_ptr<const Controller> c = build<Controller>(slot, config, at);
@@ -101,8 +113,8 @@ void set_tuned_params(const Model& m, Data& d, const std::vector<TunedParam>& pa
       tuned.push_back(std::move(a));
     } else if (slot == PluginKind::Safety) {
       std::shared_ptr<const Safety> s = build<Safety>(slot, config, at);
-      check_shape(s->uses_neighbours() == g.safety->uses_neighbours(), at);
-      out.safety = s.get();
+      check_shape(s->uses_neighbours() == g.safety[index]->uses_neighbours(), at);
+      out.safety[index] = s.get();
       tuned.push_back(std::move(s));
     } else {
       std::shared_ptr<const Weapon> w = build<Weapon>(slot, config, at);

@@ -77,7 +77,7 @@ def check_report(sim) -> str:
         parts = [f"group {i} {e.name}: {e.count} x {e.motion.name}/{e.controller.name}",
                  f"autonomy {e.autonomy.name}" + (f" policy {e.policy}" if e.policy else "")]
         if e.safety:
-            parts.append(f"safety {e.safety.name}")
+            parts.append("safety " + " then ".join(s.name for s in e.safety))
         parts.append(f"weapon {e.weapon.name}" if e.weapon else "unarmed")
         if e.enter_time or e.enter_rate:
             rate = f" then {e.enter_rate:g}/s" if e.enter_rate else ""

@@ -18,6 +18,7 @@ from swarm_evolve.layout.blocks import Gain, GainBlock, GainTarget, WeightBlock
 from swarm_evolve.layout.layout import Layout
 from swarm_evolve.mission import MissionSpec, PolicySpec
 from swarm_evolve.mission.optimize import GAINS_BLOCK, IMPLICIT_POLICY
+from swarm_evolve.mission.spec import slot_plugin
 
 
 def policy_layout(sim, policy: str) -> Layout:
@@ -59,7 +60,7 @@ def training_layout(sim, policy: str) -> Layout:
 def _gain(mission: MissionSpec, spec) -> Gain:
     targets = tuple(GainTarget(e, spec.slot, spec.param) for e in spec.entities)
     where = spec.team if spec.team else f"entities[{spec.entity}]"
-    initial = getattr(mission.entities[spec.entities[0]], spec.slot).params[spec.param]
+    initial = slot_plugin(mission.entities[spec.entities[0]], spec.slot).params[spec.param]
     return Gain(f"{where}.{spec.slot}.{spec.param}", targets, float(initial), spec.min, spec.max, spec.scale)
 
 

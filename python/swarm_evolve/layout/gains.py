@@ -10,13 +10,14 @@ import dataclasses
 
 from swarm_evolve.layout.blocks import GainTarget
 from swarm_evolve.mission import MissionSpec
+from swarm_evolve.mission.spec import slot_plugin, with_slot_plugin
 
 
 def with_gains(mission: MissionSpec, values: dict[GainTarget, float]) -> MissionSpec:
     entities = list(mission.entities)
     for target, value in values.items():
         entity = entities[target.entity]
-        plugin = getattr(entity, target.slot)
+        plugin = slot_plugin(entity, target.slot)
         plugin = dataclasses.replace(plugin, params={**plugin.params, target.param: value})
-        entities[target.entity] = dataclasses.replace(entity, **{target.slot: plugin})
+        entities[target.entity] = with_slot_plugin(entity, target.slot, plugin)
     return dataclasses.replace(mission, entities=tuple(entities))

@@ -31,6 +31,8 @@ def _plugin(spec: PluginSpec | None) -> dict | None:
 def _value(field: Field, value):
     if field.kind == "plugin":
         return _plugin(value)
+    if field.kind == "plugins":  # one plugin as a mapping, as missions wrote it before lists: the same hash
+        return _plugin(value[0]) if len(value) == 1 else [_plugin(p) for p in value]
     if field.kind == "section":
         return _section(value, field.sub)
     return list(value) if isinstance(value, tuple) else value

@@ -150,7 +150,7 @@ def section(ctx: Context, node, path: tuple, fields: tuple[Field, ...], what: st
             if field.default is REQUIRED:
                 raise ctx.fail(path, f"missing required key '{field.name}'", field.doc or field.kind)
             out[field.name] = field.default
-        elif field.kind in ("section", "list", "plugin"):
+        elif field.kind in ("section", "list", "plugin", "plugins"):
             out[field.name] = node[field.name]
         else:
             out[field.name] = checked_value(ctx, field, node[field.name], path + (field.name,))

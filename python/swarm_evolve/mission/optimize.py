@@ -8,8 +8,8 @@ from __future__ import annotations
 
 from swarm_evolve import _core, registry
 from swarm_evolve.mission.fields import items, section
-from swarm_evolve.mission.schema import BLOCK, BLOCK_OPTIONS, GAIN, OPTIMIZE, WEIGHTS
-from swarm_evolve.mission.spec import BlockSpec, EntitySpec, GainSpec, OptimizeSpec, WeightsSpec
+from swarm_evolve.mission.schema import BLOCK, BLOCK_OPTIONS, CHAINS, GAIN, OPTIMIZE, SLOTS, WEIGHTS, split_slot
+from swarm_evolve.mission.spec import BlockSpec, EntitySpec, GainSpec, OptimizeSpec, WeightsSpec, slot_plugin
 
 GAINS_BLOCK = "gains"  # the block all of a layout's gains are in
 
@@ -90,15 +90,22 @@ def _gain(ctx, node, where: tuple, entities, team_names) -> GainSpec:
                            f"an index below {len(entities)}")
         groups = (raw["entity"],)
     slot, name = raw["slot"], raw["param"]
-    plugins = [getattr(entities[g], slot) for g in groups]
+    if split_slot(slot) is None:
+        chains = ", ".join(f"{c}[1]" for c in CHAINS)
+        raise ctx.fail(where + ("slot",), f"'{slot}' is not a plugin slot", f"one of {', '.join(SLOTS)}, or {chains}...",
+                       options=SLOTS, value=slot)
+    kind, index = split_slot(slot)
+    plugins = [slot_plugin(entities[g], slot) for g in groups]
     if any(p is None for p in plugins):
         g = groups[[p is None for p in plugins].index(True)]
-        raise ctx.fail(where + ("slot",), f"entity group {g} has no {slot} plugin", "a slot the group fills")
+        problem = (f"entity group {g} has no {slot} plugin" if index == 0 else
+                   f"entity group {g} has {len(getattr(entities[g], kind))} {kind} plugins")
+        raise ctx.fail(where + ("slot",), problem, "a slot the group fills")
     if len({p.name for p in plugins}) > 1:
         raise ctx.fail(where + ("team",), f"the team's groups run different {slot} plugins "
                        f"({', '.join(sorted({p.name for p in plugins}))})", "one group at a time, with 'entity'")
-    info = registry.find(slot, plugins[0].name).param(name)
-    tunable = [p.name for p in registry.find(slot, plugins[0].name).params if p.tunable]
+    info = registry.find(kind, plugins[0].name).param(name)
+    tunable = [p.name for p in registry.find(kind, plugins[0].name).params if p.tunable]
     if info is None or not info.tunable:
         problem = "is not tunable" if info else "does not exist"
         raise ctx.fail(where + ("param",), f"parameter '{name}' of {slot} plugin '{plugins[0].name}' {problem}",

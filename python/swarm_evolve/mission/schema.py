@@ -20,7 +20,7 @@ POSITION_LIMIT = _core.POSITION_LIMIT  # m from the origin, for every position (
 @dataclass(frozen=True)
 class Field:
     name: str
-    kind: str  # float | int | seed | bool | str | strs | vec3 | interval | colour | names | layers | section | list | plugin
+    kind: str  # float | int | seed | bool | str | strs | vec3 | interval | colour | names | layers | section | list | plugin | plugins
     default: object = REQUIRED
     lo: float | None = None
     hi: float | None = None
@@ -45,7 +45,20 @@ RUN, TEAM, SPAWN, ENTITY, POLICY = (tuple(f for f in TABLES[s] if f.in_file)
 
 # The `optimize` section: what a member vector holds (docs/training.md).
 COPIES = ("shared", "per_team", "per_group", "per_agent")
-SLOTS = tuple(f.name for f in ENTITY if f.kind == "plugin")
+SLOTS = tuple(f.name for f in ENTITY if f.kind in ("plugin", "plugins"))
+CHAINS = tuple(f.name for f in ENTITY if f.kind == "plugins")  # slots holding one plugin or a list, in order
+
+
+def split_slot(slot: str) -> tuple[str, int] | None:
+    """A gain's slot as (slot, index): `safety` is a chain's first (or only) plugin, `safety[k]` its k-th,
+    from 0; None for a spelling that names no slot."""
+    name, bracket, rest = slot.partition("[")
+    if not bracket:
+        return (slot, 0) if slot in SLOTS else None
+    if name in CHAINS and rest.endswith("]") and rest[:-1].isdigit() and len(rest) <= 7:
+        return name, int(rest[:-1])
+    return None
+
 
 WEIGHTS = (
     Field("policy", "str", doc="the policy network whose weights are trained"),
@@ -55,7 +68,8 @@ WEIGHTS = (
 GAIN = (
     Field("team", "str", "", doc="every entity group of this team (give team or entity)"),
     Field("entity", "int", None, lo=0, hi=1_000_000, doc="one entity group, by its index in entities"),
-    Field("slot", "str", choices=SLOTS, doc="which plugin of the group"),
+    Field("slot", "str", doc="which plugin of the group: " + ", ".join(SLOTS)
+          + "; safety[k]: the k-th (from 0) of a safety list, safety being its first"),
     Field("param", "str", doc="a tunable float parameter of that plugin"),
     Field("min", "float", None, doc="lower bound; default: the parameter's"),
     Field("max", "float", None, doc="upper bound; default: the parameter's"),

@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass, field
 
-from swarm_evolve.mission.schema import REQUIRED, TABLES, Field
+from swarm_evolve.mission.schema import REQUIRED, TABLES, Field, split_slot
 
 
 @dataclass(frozen=True)
@@ -29,7 +29,8 @@ class PluginSpec:
 
 _TYPES = {"float": float, "int": int, "seed": int, "str": str, "strs": tuple[str, ...],
           "vec3": tuple[float, float, float], "colour": tuple[int, int, int], "interval": tuple[float, float],
-          "layers": tuple[int, ...], "names": tuple[str, ...], "plugin": PluginSpec | None}
+          "layers": tuple[int, ...], "names": tuple[str, ...], "plugin": PluginSpec | None,
+          "plugins": tuple[PluginSpec, ...]}
 
 
 def _spec_class(name: str, table: tuple[Field, ...], doc: str, **sections: type) -> type:
@@ -123,6 +124,7 @@ class MissionSpec:
             for f in table:
                 value = getattr(spec, f.name)
                 out[f.name] = (plugin(f.plugin_kind, value) if f.kind == "plugin"
+                               else tuple(plugin(f.plugin_kind, p) for p in value) if f.kind == "plugins"
                                else fields(value, f.sub) if f.kind == "section" else value)
             return out
 
@@ -135,3 +137,21 @@ class MissionSpec:
             "metric": plugin("metric", self.score),
             "policies": [fields(p, TABLES["policy"]) for p in self.policies],
         }
+
+
+def slot_plugin(entity, slot: str) -> PluginSpec | None:
+    """The plugin an entity group runs in a gain's slot (schema.split_slot's spelling), or None."""
+    name, index = split_slot(slot)
+    value = getattr(entity, name)
+    if isinstance(value, tuple):  # a chain: safety is its first plugin
+        return value[index] if index < len(value) else None
+    return value
+
+
+def with_slot_plugin(entity, slot: str, plugin: PluginSpec):
+    """The entity group with the plugin in `slot` (one slot_plugin finds) replaced."""
+    name, index = split_slot(slot)
+    value = getattr(entity, name)
+    if isinstance(value, tuple):
+        plugin = value[:index] + (plugin,) + value[index + 1:]
+    return dataclasses.replace(entity, **{name: plugin})

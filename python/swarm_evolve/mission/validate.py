@@ -119,6 +119,19 @@ def build_spec(ctx: Context, tree) -> MissionSpec:
     return dataclasses.replace(spec, warnings=check_mission(ctx, spec))
 
 
+def plugin_chain(ctx: Context, node, path: tuple, kind: str) -> tuple[PluginSpec, ...]:
+    """A chain slot: one plugin, or a list of them applied in order (item k at path[k]); left out: none."""
+    if node is None or node == ():  # left out: the schema's default, none
+        return ()
+    if isinstance(node, dict):
+        return (plugin(ctx, node, path, kind),)
+    if not isinstance(node, list):
+        raise ctx.fail(path, f"must be a {kind} plugin (a mapping with a 'plugin' key) or a list of them")
+    if not node:
+        raise ctx.fail(path, "is an empty list", f"one or more {kind} plugins; leave the key out for none")
+    return tuple(plugin(ctx, item, path + (i,), kind) for i, item in enumerate(node))
+
+
 def _named(entities: list[EntitySpec]) -> list[EntitySpec]:
     """Gives each unnamed group the engine's default label: <team>.<k>, its k-th group of the team."""
     out, of_team = [], {}
@@ -143,9 +156,12 @@ def _entity(ctx: Context, node, path: tuple, team_names: list[str], policy_names
     # A slot left out is none, but for the controller: the motion model's own; required ones section() checked.
     plugins = {}
     for field in ENTITY:
+        where, given = path + (field.name,), raw[field.name]
+        if field.kind == "plugins":
+            plugins[field.name] = plugin_chain(ctx, given, where, field.plugin_kind)
+            continue
         if field.kind != "plugin":
             continue
-        where, given = path + (field.name,), raw[field.name]
         if field.name != "controller":
             plugins[field.name] = None if given is None else plugin(ctx, given, where, field.plugin_kind)
             continue

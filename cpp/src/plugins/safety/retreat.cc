@@ -1,8 +1,9 @@
 // `retreat`: a damaged agent breaks off and flies home. Once its hit points fall below `health_below`
 // the agent's commands are replaced, whatever its autonomy decided: fly to the own base at `altitude`
 // and `speed`, and hold fire. It is a safety filter, run after the autonomy, so every autonomy (neural or
-// scripted) gets the same rule without knowing of it. A group has one safety plugin: one that needs
-// `avoidance` cannot also retreat. Hit points (Data::health) are set by the weapon plugin the agent
+// scripted) gets the same rule without knowing of it. It rewrites every command column it touches, so
+// after `avoidance` in a group's safety list it has the last word; before it, avoidance edits the flight
+// home (docs/plugins.md). Hit points (Data::health) are set by the weapon plugin the agent
 // carries (gun: hit_points) and lowered by hits; unarmed agents have 1.
 #include <cmath>
 
