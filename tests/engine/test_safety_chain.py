@@ -145,3 +145,37 @@ def test_bad_gain_slots_are_located_errors(write_mission, safety, slot, message)
     with pytest.raises(swarm_evolve.MissionError) as info:
         load_mission(write_mission(optimized(safety, slot)))
     assert message in str(info.value)
+
+
+def xml_with(tmp_path, extra: str):
+    """base_attack_small.xml with a second <safety> element after the attackers' first."""
+    text = (MISSIONS / "base_attack_small.xml").read_text()
+    first = '<safety plugin="avoidance"/>'
+    assert text.count(first) == 1
+    path = tmp_path / "stacked.xml"
+    path.write_text(text.replace(first, first + "\n    " + extra))
+    return path, text[:text.index(first)].count("\n") + 2  # the second element's line
+
+
+def test_xml_repeats_the_element_for_a_list(tmp_path):
+    path, _ = xml_with(tmp_path, '<safety plugin="retreat" health_below="2"/>')
+    stacked = load_mission(path)
+    plain = load_mission(MISSIONS / "base_attack_small.xml")
+    k = next(i for i, e in enumerate(plain.entities) if e.safety)
+    assert [p.name for p in stacked.entities[k].safety] == ["avoidance", "retreat"]
+    assert stacked.entities[k].safety[0] == plain.entities[k].safety[0]
+    assert stacked.entities[k].safety[1].params["health_below"] == 2.0
+
+
+def test_an_xml_list_error_names_the_element_line(tmp_path):
+    path, line = xml_with(tmp_path, '<safety plugin="retret"/>')
+    with pytest.raises(swarm_evolve.MissionError) as info:
+        load_mission(path)
+    assert str(info.value).startswith(f"{path}:{line}: entities[0].safety[1].plugin: unknown safety plugin 'retret'")
+
+
+def test_the_xml_reader_repeats_every_chain_slot():
+    from swarm_evolve.mission.schema import CHAINS
+    from swarm_evolve.mission.source import XML_CHAINS
+
+    assert XML_CHAINS == CHAINS

@@ -22,6 +22,9 @@ from swarm_evolve.mission.yaml_text import MAX_DEPTH, compose_and_load
 # Repeated XML elements and the list each one is collected into.
 XML_LISTS = {"team": "teams", "entity": "entities", "interaction": "interactions", "policy": "policies",
              "weights": "weights", "gain": "gains", "block": "blocks"}  # the last three: entries of <optimize>
+# Elements an entity may repeat to list plugins applied in order (schema.CHAINS): one stays a mapping,
+# as a mission with one safety plugin has always read; a second turns them into a list, in file order.
+XML_CHAINS = ("safety",)
 ROOT_TAG = "mission"
 MAX_BYTES = 16 * 2**20  # shipped missions are a few kilobytes; anything this big is not a mission
 
@@ -100,6 +103,15 @@ def _read_xml(data: bytes, file: str) -> tuple[dict, Lines]:
                 lines.setdefault(parent_path + (key,), line)
                 path = parent_path + (key, len(items))
                 items.append(node)
+            elif tag in XML_CHAINS and tag in parent:
+                if isinstance(parent[tag], dict):  # the second: the first becomes item 0, its lines with it
+                    parent[tag] = [parent[tag]]
+                    first = parent_path + (tag,)
+                    for key_path in [k for k in lines if k[:len(first)] == first and len(k) > len(first)]:
+                        lines[first + (0,) + key_path[len(first):]] = lines[key_path]
+                    lines[first + (0,)] = lines[first]
+                path = parent_path + (tag, len(parent[tag]))
+                parent[tag].append(node)
             else:
                 if tag in parent:
                     raise MissionError(f"{file}:{line}: <{tag}> appears twice; expected it once", file=file, line=line, key=tag)
