@@ -179,3 +179,11 @@ def test_the_xml_reader_repeats_every_chain_slot():
     from swarm_evolve.mission.source import XML_CHAINS
 
     assert XML_CHAINS == CHAINS
+
+
+def test_check_lists_the_plugins_in_order(write_mission):
+    from swarm_evolve.cli.run import check_report
+
+    report = check_report(swarm_evolve.Simulator(write_mission(pair([RETREAT_NOW, AVOID], AVOID))))
+    assert "safety retreat then avoidance" in report.splitlines()[3]
+    assert "safety avoidance," in report.splitlines()[4]
