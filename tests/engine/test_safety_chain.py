@@ -187,3 +187,11 @@ def test_check_lists_the_plugins_in_order(write_mission):
     report = check_report(swarm_evolve.Simulator(write_mission(pair([RETREAT_NOW, AVOID], AVOID))))
     assert "safety retreat then avoidance" in report.splitlines()[3]
     assert "safety avoidance," in report.splitlines()[4]
+
+
+def test_an_override_sets_one_plugin_of_the_list_by_index_or_name(write_mission):
+    path = write_mission(pair([RETREAT_NOW, AVOID], None))
+    by_index = load_mission(path, ["entities.0.safety.1.avoid_distance=33"])
+    by_name = load_mission(path, ["entities.0.safety.avoidance.avoid_distance=33"])
+    assert by_index.entities[0].safety[1].params["avoid_distance"] == 33.0
+    assert by_name.entities == by_index.entities
