@@ -195,3 +195,12 @@ def test_an_override_sets_one_plugin_of_the_list_by_index_or_name(write_mission)
     by_name = load_mission(path, ["entities.0.safety.avoidance.avoid_distance=33"])
     assert by_index.entities[0].safety[1].params["avoid_distance"] == 33.0
     assert by_name.entities == by_index.entities
+
+
+def test_a_later_plugin_of_a_lone_plugin_is_an_error(write_mission):
+    with pytest.raises(swarm_evolve.MissionError) as info:
+        load_mission(write_mission(optimized(RETREAT_NEVER, "safety[1]")))
+    assert "optimize.gains[0].slot: entity group 0 has 1 safety plugin; expected a slot the group fills" in str(info.value)
+    sim = swarm_evolve.Simulator(write_mission(pair(RETREAT_NEVER, None)))
+    with pytest.raises(ValueError, match=r"entities\[0\]\.safety\[1\]\.health_below: the group has 1 safety plugin "):
+        sim.run(gains={(0, "safety[1]", "health_below"): 2.0})

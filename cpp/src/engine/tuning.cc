@@ -36,8 +36,9 @@ const PluginConfig& config_of(const Group& g, PluginKind slot, int index, const 
     case PluginKind::Safety:
       if (index < 0 || index >= static_cast<int>(g.safety_config.size())) {
         if (index == 0) return none;  // check_tunable names it: the group has no safety plugin
-        throw std::invalid_argument(at + ": the group has " + std::to_string(g.safety_config.size()) +
-                                    " safety plugins (safety, safety[1], ...)");
+        const size_t held = g.safety_config.size();
+        throw std::invalid_argument(at + ": the group has " + std::to_string(held) + " safety plugin" +
+                                    (held == 1 ? "" : "s") + " (safety, safety[1], ...)");
       }
       return g.safety_config[index];
     case PluginKind::Weapon: return g.weapon_config;

@@ -98,8 +98,9 @@ def _gain(ctx, node, where: tuple, entities, team_names) -> GainSpec:
     plugins = [slot_plugin(entities[g], slot) for g in groups]
     if any(p is None for p in plugins):
         g = groups[[p is None for p in plugins].index(True)]
+        held = len(getattr(entities[g], kind))
         problem = (f"entity group {g} has no {slot} plugin" if index == 0 else
-                   f"entity group {g} has {len(getattr(entities[g], kind))} {kind} plugins")
+                   f"entity group {g} has {held} {kind} plugin{'' if held == 1 else 's'}")
         raise ctx.fail(where + ("slot",), problem, "a slot the group fills")
     if len({p.name for p in plugins}) > 1:
         raise ctx.fail(where + ("team",), f"the team's groups run different {slot} plugins "
