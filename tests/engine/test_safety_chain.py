@@ -74,9 +74,14 @@ def test_a_list_dumps_and_reloads_to_the_same_spec(tmp_path, write_mission):
 
 # The packaged missions' hashes before safety took lists: policy files record them (mission/dump.py).
 HASHES = {
+    "base_attack.yaml": "4f976fd651c772b71203b4a880ef935c74f56b91ba053935d9738a6ce453a9bf",
+    "base_attack_large.yaml": "330075e2d3eeb31f4a3777cb361cc404e784eb77b563e1e85304e6df4869b6bb",
+    "base_attack_simple.yaml": "c91bcf467d812d32f7c33fda38cc57577e0b0ef8ff38b15c93279fb6dc334923",
     "base_attack_small.yaml": "24a88793195a9c73f7d740ab384f956139d7ba630ff70f9d4b9570083edabe6a",
-    "free_for_all.yaml": "84b0ab818bde354e1d024c99d4a1fb4f371e3f73c6820a3b55d20ba80e6749d5",
     "escorted_strike.yaml": "8f84dd5cbea72cacb36878e65c909f5ff688a81b2bc97322acdd293c8b093920",
+    "free_for_all.yaml": "84b0ab818bde354e1d024c99d4a1fb4f371e3f73c6820a3b55d20ba80e6749d5",
+    "team_match.yaml": "31d034e0e63cdc9550948bb3c7c2dc1537e93f998281bd7e0b38c074d531bf2a",
+    "team_match_small.yaml": "a73271c4990b970682607093e1fe73f5c258412815a09a4053b0cfc8bd113842",
 }
 
 
