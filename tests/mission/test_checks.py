@@ -146,3 +146,15 @@ def test_check_exits_2_on_errors(capsys, write_mission):
     path = write_mission(one_agent_mission(count=2))
     assert cli_run.main([str(path), "--check"]) == 2
     assert "min_spacing" in capsys.readouterr().err
+
+
+def test_a_spacing_too_small_for_a_float_volume_bounds_no_count():
+    # (1e-320 / 2)^3 underflows to 0: the bound is no bound, not a division by zero (found by the fuzzer).
+    from types import SimpleNamespace
+
+    from swarm_evolve.mission.checks import max_spaced
+
+    box = SimpleNamespace(x=(0.0, 100.0), y=(0.0, 100.0), z=(0.0, 10.0))
+    assert max_spaced(box, 1e-320) == float("inf")
+    assert max_spaced(box, 1e-105) == float("inf")  # a ball above zero, a quotient past the largest float
+    assert max_spaced(box, 10.0) < 10**4

@@ -83,7 +83,10 @@ def max_spaced(spawn, spacing: float) -> float:
     widths = [hi - lo for lo, hi in (spawn.x, spawn.y, spawn.z) if hi > lo]
     dim = len(widths)
     ball = math.pi ** (dim / 2) / math.gamma(dim / 2 + 1) * (spacing / 2) ** dim
-    return math.floor(math.prod(w + spacing for w in widths) / ball * (1 + 1e-9))  # exact fits stay fits
+    if ball == 0.0:  # a spacing so small that its ball's volume underflows bounds no count
+        return math.inf
+    bound = math.prod(w + spacing for w in widths) / ball * (1 + 1e-9)  # exact fits stay fits
+    return math.floor(bound) if math.isfinite(bound) else math.inf
 
 
 def _check_leader(ctx, spec, i: int, e) -> None:
