@@ -15,13 +15,7 @@ from swarm_evolve.env.sb3 import SB3VecEnv  # noqa: E402
 SHORT = ["run.duration=10"]  # 100-step episodes, so a few thousand agent steps span several
 
 
-@pytest.fixture(autouse=True)
-def one_thread():
-    threads = torch.get_num_threads()
-    torch.set_num_threads(1)
-    torch.manual_seed(0)
-    yield
-    torch.set_num_threads(threads)
+pytestmark = pytest.mark.usefixtures("torch_one_thread")
 
 
 def train(vec_env, timesteps: int, **ppo):

@@ -18,13 +18,7 @@ from torchrl.objectives import ClipPPOLoss, ValueEstimators  # noqa: E402
 from swarm_evolve.env import ParallelEnv  # noqa: E402
 
 
-@pytest.fixture(autouse=True)
-def one_thread():
-    threads = torch.get_num_threads()
-    torch.set_num_threads(1)
-    torch.manual_seed(0)
-    yield
-    torch.set_num_threads(threads)
+pytestmark = pytest.mark.usefixtures("torch_one_thread")
 
 
 def wrapped(duration=5):

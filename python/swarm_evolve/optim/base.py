@@ -138,6 +138,11 @@ def checked_fitness(population, fitness, mean: np.ndarray, sampling_sigma: np.nd
         raise TypeError(f"tell expects the Population returned by ask, got {type(population).__name__}")
     if not (np.array_equal(population.center, mean) and np.array_equal(population.sigma, sampling_sigma)):
         raise ValueError(STALE_POPULATION)
+    return fitness_of(population, fitness)
+
+
+def fitness_of(population, fitness) -> np.ndarray:
+    """`fitness` as float64, one finite score per member of `population`, or the error that says why not."""
     try:
         f = check_fitness(fitness)
     except ValueError as err:

@@ -27,9 +27,8 @@ from numbers import Integral
 
 import numpy as np
 
-from .base import STALE_POPULATION, Optimizer, check_number, check_population, check_x0, reject_unknown
+from .base import STALE_POPULATION, Optimizer, check_number, check_population, check_x0, fitness_of, reject_unknown
 from .population import ChainPopulation, Population, make_chain_member
-from .shaping import check_fitness
 
 
 @dataclass
@@ -126,13 +125,7 @@ class GA(Optimizer):
                  and all(c[:-1] in parents for c in population.chains[len(candidates):]))
         if not fresh:
             raise ValueError(STALE_POPULATION)
-        try:
-            f = check_fitness(fitness)
-        except ValueError as err:
-            raise ValueError(f"tell: {err}") from None
-        if f.size != len(population):
-            raise ValueError(f"fitness has {f.size} entries but the population has {len(population)} members")
-        return f
+        return fitness_of(population, fitness)
 
     def _update(self, population: ChainPopulation, fitness: np.ndarray) -> dict[str, float]:
         st = self.state
