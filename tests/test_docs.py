@@ -21,6 +21,8 @@ a command fails here, so a new example cannot be left out by forgetting its tag.
 
 from __future__ import annotations
 
+import ast
+import importlib.util
 import os
 import re
 import subprocess
@@ -182,10 +184,27 @@ def runner(folders):
     return Runner(folders)
 
 
+def missing_modules(block: Block) -> list[str]:
+    """The top-level modules a python block imports that this interpreter cannot find: an optional extra
+    (e.g. `rl`) not installed here, where the block is skipped as the extra's own tests are."""
+    if block.language != "python":
+        return []
+    names = set()
+    for node in ast.walk(ast.parse(block.text)):
+        if isinstance(node, ast.Import):
+            names.update(alias.name.split(".")[0] for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and node.module and not node.level:
+            names.add(node.module.split(".")[0])
+    return sorted(name for name in names if importlib.util.find_spec(name) is None)
+
+
 @pytest.mark.parametrize("block", ALL, ids=[block.name for block in ALL])
 def test_the_example_runs_as_written(block, runner):
     if block.skip:
         pytest.skip(f"{block.name}: {block.skip}")
+    missing = missing_modules(block)
+    if missing:
+        pytest.skip(f"{block.name}: needs {', '.join(missing)}, an optional extra not installed here")
     failure = runner.run(block)
     assert not failure, failure
 

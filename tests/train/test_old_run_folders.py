@@ -9,10 +9,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from swarm_evolve import _core
 from swarm_evolve import policy as policy_files
 from swarm_evolve.train import TIMING_COLUMNS, TrainConfig, Trainer
 from swarm_evolve.train.coevolve import CoevolveConfig, Coevolver
 from swarm_evolve.train.opponent_pool import PoolConfig
+
+# The fixtures' bits are an avx2+fma build's (the machine that made them): FMA contraction and packet width
+# move the last bits elsewhere (see the golden score, tests/engine/test_determinism.py).
+pytestmark = pytest.mark.skipif(_core.BUILD_ISA != "avx2+fma",
+                                reason=f"the fixtures were made by an avx2+fma build, this is {_core.BUILD_ISA}")
 
 HERE = Path(__file__).parent
 FIXTURES = HERE / "fixtures"
