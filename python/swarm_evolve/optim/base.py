@@ -75,6 +75,13 @@ def check_number(name: str, value: object, *, low: float, low_inclusive: bool, h
     return v
 
 
+def check_count(name: str, value: object) -> int:
+    """A whole number of at least 1 (agents, neighbours, candidates); a bool is refused, not read as 0 or 1."""
+    if isinstance(value, bool) or not isinstance(value, Integral) or value < 1:
+        raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
+    return int(value)
+
+
 def check_bool(name: str, value: object) -> bool:
     if not isinstance(value, (bool, np.bool_)):
         raise ValueError(f"{name} must be True or False, got {value!r}")

@@ -23,11 +23,11 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
-from numbers import Integral
 
 import numpy as np
 
-from .base import STALE_POPULATION, Optimizer, check_number, check_population, check_x0, fitness_of, reject_unknown
+from .base import (STALE_POPULATION, Optimizer, check_count, check_number, check_population, check_x0, fitness_of,
+                   reject_unknown)
 from .population import ChainPopulation, Population, make_chain_member
 
 
@@ -82,8 +82,7 @@ class GA(Optimizer):
         sigma = check_number("sigma", sigma, low=0.0, low_inclusive=False)
         self.truncation = check_number("lr (the GA's truncation fraction)", lr, low=0.0, low_inclusive=False,
                                        high=1.0)
-        if isinstance(candidates, bool) or not isinstance(candidates, Integral) or candidates < 1:
-            raise ValueError(f"candidates must be an integer >= 1, got {candidates!r}")
+        candidates = check_count("candidates", candidates)
         self.n_parents = max(1, int(round(self.truncation * self.population)))
         # At most the parents (the candidates are the best genomes) and at least one child per generation.
         self.n_candidates = min(int(candidates), self.n_parents, self.population - 1)

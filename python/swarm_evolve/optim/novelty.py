@@ -27,11 +27,10 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass
-from numbers import Integral
 
 import numpy as np
 
-from .base import (STALE_POPULATION, Optimizer, check_number, check_population, check_x0, fitness_stats,
+from .base import (STALE_POPULATION, Optimizer, check_count, check_number, check_population, check_x0, fitness_stats,
                    reject_unknown, seeds_and_signs)
 from .behaviour import check_behaviour
 from .es import adam_step
@@ -93,10 +92,7 @@ class NoveltyES(Optimizer):
         self.population = check_population(population, mirrored=True)
         sigma = check_number("sigma", sigma, low=0.0, low_inclusive=False)
         self.lr = check_number("lr", lr, low=0.0, low_inclusive=False)
-        for key, value in (("agents", agents), ("k", k)):
-            if isinstance(value, bool) or not isinstance(value, Integral) or value < 1:
-                raise ValueError(f"{key} must be an integer >= 1, got {value!r}")
-        self.n_agents, self.k = int(agents), int(k)
+        self.n_agents, self.k = check_count("agents", agents), check_count("k", k)
         self.behaviour = check_behaviour(behaviour)  # what the training loop measures and passes to tell
         m = self.n_agents
         self.state = NoveltyState(
