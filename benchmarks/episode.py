@@ -16,7 +16,8 @@ thread's CPU time, and each is the best of --windows windows with the spread (wo
     clocks are the thread's CPU time too (engine/cpu_clock.h);
   - bare forward: _core._testing.time_policy_forward over as many columns as the episode's mean live
     agents, and over the 50 of a full team;
-  - rollouts: the same 16 seeds as 16 / B lockstep rollouts of B episodes (Simulator.rollout).
+  - rollouts: the same 16 seeds as 16 / B lockstep rollouts of B episodes (Simulator.rollout), of one
+    member and of 16 distinct members (a training iteration's case).
 --save writes the figures as JSON; --baseline reads such a file (an earlier commit's run) and prints each
 stage against it. --scaling adds the cost per agent-step as teams grow to 2,000 agents (slow).
 """
@@ -28,6 +29,7 @@ import json
 import numpy as np
 
 from swarm_evolve.cli.common import Parser
+from swarm_evolve.evaluate.context import ROLLOUT_BATCH
 from swarm_evolve import _core
 from swarm_evolve.mission import load_mission
 from swarm_evolve.sim import Simulator
@@ -87,16 +89,19 @@ def episode_figures(sim: Simulator, windows: int, peak: float) -> dict:
             "forward": [forward_gflops(sim, name, params, c, steps, windows) for c in (mean_columns, team)]}
 
 
-def batch_figures(sim: Simulator, windows: int) -> dict:
-    """Episodes per CPU second of one member on the same 16 seeds, run as 16 / B rollouts of B episodes."""
+def batch_figures(sim: Simulator, windows: int, distinct: bool) -> dict:
+    """Episodes per CPU second on the same 16 seeds, run as 16 / B rollouts of B episodes: of one member
+    (the batch shares each product), or with `distinct` of 16 members (the initial policy plus seeded
+    noise of ES's σ, as a training iteration evaluates them, each episode with weights of its own)."""
     name = next(iter(sim.policies))
-    member = {name: np.asarray(sim.initial_params(name), dtype=np.float32)}
+    initial = np.asarray(sim.initial_params(name), dtype=np.float32)
     seeds = list(range(max(BATCHES)))
+    noise = np.random.default_rng(0).standard_normal((len(seeds), initial.size)) if distinct else np.zeros((1, 1))
+    members = [{name: (initial + 0.01 * noise[i]).astype(np.float32) if distinct else initial} for i in range(len(seeds))]
 
     def rollouts(batch: int) -> None:
         for first in range(0, len(seeds), batch):
-            chunk = seeds[first : first + batch]
-            sim.rollout([member] * len(chunk), chunk)
+            sim.rollout(members[first : first + batch], seeds[first : first + batch])
 
     out = {}
     for batch in BATCHES:
@@ -164,11 +169,11 @@ def print_figures(r: dict, baseline: dict | None) -> None:
     for f in e["forward"]:
         print(f"  bare forward, {f['columns']} columns: {f['gflops']:.1f} GFLOP/s ({f['gflops'] / peak['best']:.0%} "
               f"of peak; worst window {f['gflops_worst']:.1f})")
-    b = r["batches"]
-    print("  lockstep rollouts of one member, 16 seeds, episodes per CPU second:")
-    for batch, f in b.items():
-        print(f"    B = {batch:>2}: {f['episodes_per_s']:6.2f} (worst window {f['episodes_per_s_worst']:.2f})  "
-              f"{f['over_b1']:.2f}x B = 1")
+    for kind, b in r["batches"].items():
+        print(f"  lockstep rollouts of {kind}, 16 seeds, episodes per CPU second:")
+        for batch, f in b.items():
+            print(f"    B = {batch:>2}: {f['episodes_per_s']:6.2f} (worst window {f['episodes_per_s_worst']:.2f})  "
+                  f"{f['over_b1']:.2f}x B = 1")
     fp32_episode = e["episode_s"]["best"]
     for precision, f in r["precisions"].items():
         print(f"  {precision} ({f['kernel']} kernel): episode {f['episode_s']['best'] * 1e3:.1f} ms, policy stage "
@@ -188,8 +193,10 @@ def print_figures(r: dict, baseline: dict | None) -> None:
         now = sum(e["stages_s"][s]["best"] for s in OTHER_STAGES)
         then = sum(base_stages[s]["best"] for s in OTHER_STAGES)
         print(f"  {' + '.join(OTHER_STAGES)}: {now * 1e3:.1f} ms against {then * 1e3:.1f} ms, {now / then:.2f}x")
-    worst = min(f["over_b1"] for f in b.values())
-    print(f"  batched rollouts: the slowest B is {worst:.2f}x B = 1 (target >= 1.00x)")
+    for kind, b in r["batches"].items():
+        worst = min(f["over_b1"] for f in b.values())
+        print(f"  batched rollouts of {kind}: the slowest B is {worst:.2f}x B = 1 (target >= 1.00x; the "
+              f"evaluators run B = {ROLLOUT_BATCH})")
 
 
 def main() -> None:
@@ -218,7 +225,8 @@ def main() -> None:
     sim = _simulator(args.mission, args.override)
     r = {"core": core, "windows": args.windows, "peak_gflops": _spread(peak),
          "episode": episode_figures(sim, args.windows, peak.best),
-         "batches": batch_figures(sim, args.windows),
+         "batches": {"one member": batch_figures(sim, args.windows, distinct=False),
+                     "16 members": batch_figures(sim, args.windows, distinct=True)},
          "precisions": {p: precision_figures(args.mission, args.override, args.windows, p) for p in ("bf16",)}}
     if args.scaling:
         r["scaling"] = scaling_figures(args.mission, args.override, args.windows)
