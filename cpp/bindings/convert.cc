@@ -58,7 +58,7 @@ py::list registry_as_python() {
   return out;
 }
 
-const std::array<std::pair<const char*, int TeamStats::*>, kStatCount - 1> kCountStats = {{
+const std::array<std::pair<const char*, int TeamStats::*>, kCountStatCount> kCountStats = {{
     {"kills", &TeamStats::kills},
     {"losses", &TeamStats::losses},
     {"base_hits", &TeamStats::base_hits},
@@ -70,10 +70,23 @@ const std::array<std::pair<const char*, int TeamStats::*>, kStatCount - 1> kCoun
     {"nonfinite", &TeamStats::nonfinite},
 }};
 
+const std::array<std::pair<const char*, double TeamStats::*>, kPositionStatCount> kPositionStats = {{
+    {"final_x", &TeamStats::final_x},
+    {"final_y", &TeamStats::final_y},
+    {"final_z", &TeamStats::final_z},
+}};
+
 py::tuple stat_names() {
   py::tuple names(kStatCount);
   names[0] = "score";
   for (size_t i = 0; i < kCountStats.size(); ++i) names[i + 1] = kCountStats[i].first;
+  for (size_t i = 0; i < kPositionStats.size(); ++i) names[i + 1 + kCountStats.size()] = kPositionStats[i].first;
+  return names;
+}
+
+py::tuple position_stat_names() {
+  py::tuple names(kPositionStatCount);
+  for (size_t i = 0; i < kPositionStats.size(); ++i) names[i] = kPositionStats[i].first;
   return names;
 }
 
@@ -83,6 +96,7 @@ py::dict stats_entry(const TeamStats& s) {
   py::dict entry;
   entry["score"] = s.score;
   for (const auto& [name, member] : kCountStats) entry[name] = s.*member;
+  for (const auto& [name, member] : kPositionStats) entry[name] = s.*member;
   return entry;
 }
 

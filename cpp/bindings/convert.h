@@ -19,10 +19,12 @@ pybind11::dict config_as_python(const MissionConfig& config);
 // Every plugin's kind, name, doc, parameter table and pairings.
 pybind11::list registry_as_python();
 
-// {team name: {statistic: value}} of an episode, and the statistics' names: score, then the counts.
-constexpr int kStatCount = 10;
+// {team name: {statistic: value}} of an episode, and the statistics' names: score, then the counts, then
+// the final position's coordinates (position_stat_names, floats as the score is).
+constexpr int kCountStatCount = 9, kPositionStatCount = 3, kStatCount = 1 + kCountStatCount + kPositionStatCount;
 pybind11::dict stats_as_python(const Model& model, const Data& data);
 pybind11::tuple stat_names();
+pybind11::tuple position_stat_names();
 // {group name: {statistic: value}}: the same statistics per entity group, in group order.
 pybind11::dict group_stats_as_python(const Model& model, const Data& data);
 

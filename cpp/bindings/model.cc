@@ -221,7 +221,7 @@ void DataHandle::check_running() const {
 }
 
 py::dict DataHandle::score() {
-  model->metric->score(*model, data);
+  score_episode(*model, data);
   return stats_as_python(*model, data);
 }
 

@@ -13,7 +13,7 @@ namespace swarm::bindings {
 namespace {
 
 constexpr uint32_t kMagic = 0x53574d44;  // "SWMD"
-constexpr uint32_t kFormat = 1;          // bump when the visitor's field list changes
+constexpr uint32_t kFormat = 2;          // bump when the visitor's field list (or a field's type) changes
 
 class Writer {
  public:

@@ -10,7 +10,8 @@ OBS_VERSION: int
 EVENT_TYPES: tuple[str, ...]   # Event::type codes, in order
 STAGE_NAMES: tuple[str, ...]   # the step's timed stages, in order
 ACTIVATIONS: tuple[str, ...]   # Activation codes, in order
-STAT_NAMES: tuple[str, ...]    # score, then TeamStats' counts
+STAT_NAMES: tuple[str, ...]    # score, then TeamStats' counts, then its final position (x, y, z)
+POSITION_STAT_NAMES: tuple[str, ...]  # the final position's statistics, floats as the score is
 MAX_TEAMS: int                 # teams a mission may have (a bit each in the alliance masks)
 POLICY_OUTPUTS: int            # outputs of every policy network (speed, heading, altitude commands)
 PRECISIONS: tuple[str, ...]    # the policy precisions, fp32 first

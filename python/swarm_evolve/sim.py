@@ -21,13 +21,16 @@ from swarm_evolve.mission import MissionSpec, catalog, load_mission
 from swarm_evolve.mission.limits import check_recording
 from swarm_evolve.replay import build_replay, save_replay
 
-STAT_NAMES = _core.STAT_NAMES  # score, then counts: the engine's TeamStats is the one list of them
+STAT_NAMES = _core.STAT_NAMES  # score, counts, final position: the engine's TeamStats is the one list of them
+FLOAT_STAT_NAMES = ("score", *_core.POSITION_STAT_NAMES)
 
 # One team's result: `score` (float), then the counts of STAT_NAMES (int) as the engine names them: kills,
 # losses, base_hits, ground_collisions, midair_collisions, shots, hits, survivors, and nonfinite (agents
-# removed because their state became non-finite).
+# removed because their state became non-finite); then final_x, final_y, final_z (float, m ENU): the mean
+# position at the end of the team's agents that entered, a lost agent counting where it was removed (a
+# team none of whose agents entered yet: the mean of their drawn spawn points).
 TeamResult = dataclasses.make_dataclass(
-    "TeamResult", [(name, float if name == "score" else int) for name in STAT_NAMES], frozen=True)
+    "TeamResult", [(name, float if name in FLOAT_STAT_NAMES else int) for name in STAT_NAMES], frozen=True)
 TeamResult.__module__ = __name__
 
 

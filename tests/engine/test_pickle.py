@@ -117,3 +117,19 @@ def test_a_pickled_episode_of_another_mission_is_refused(sim):
         _core.Data.__new__(_core.Data).__setstate__((other.model, [], blob))
     with pytest.raises(ValueError, match="another engine version"):
         _core.Data.__new__(_core.Data).__setstate__((model, gains, b"\0" * 16))
+
+
+@pytest.mark.parametrize("how", ["pickle", "deepcopy"])
+def test_a_copy_carries_the_final_position_statistics(sim, how):
+    """The statistics are copied as they stand (group_stats() reads them without scoring again), the final
+    positions included; and the copy ends with the original's."""
+    original = started(sim, 40)
+    original.score()  # writes the final positions of the state now into every team's and group's statistics
+    before = original.group_stats()
+    assert any(stats["final_x"] != 0.0 for stats in before.values())
+    copied = pickle.loads(pickle.dumps(original)) if how == "pickle" else copy.deepcopy(original)
+    assert copied.group_stats() == before
+    while not original.done:
+        original.step_observe(), copied.step_observe()
+        original.step_advance(), copied.step_advance()
+    assert copied.score() == original.score() and copied.group_stats() == original.group_stats()

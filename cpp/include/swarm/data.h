@@ -48,6 +48,10 @@ struct TeamStats {
   int survivors = 0;
   int nonfinite = 0;
   double score = 0.0;
+  // The mean position of the team's (or group's) agents that entered, at the end, m ENU, set by
+  // score_episode: a survivor where it is, a lost agent where it was removed (its position is no longer
+  // stepped). Where none has entered yet (a spawn wave not due), the mean of its drawn spawn points.
+  double final_x = 0.0, final_y = 0.0, final_z = 0.0;
 };
 
 // A uniform xy grid (cell list) over one team's live agents, rebuilt by the sense stage every step

@@ -37,6 +37,11 @@ struct Recorder {
   std::vector<TeamStats> stats_, group_stats_;  // the episode's statistics while the metric scores a frame
 };
 
+// The end-of-episode statistics, whatever the mission's metric: each team's and group's mean final
+// position (TeamStats::final_x..z), then the metric's survivors and score. Every path that ends an
+// episode calls it; called earlier, it reports the state as if the episode ended now.
+void score_episode(const Model& model, Data& data);
+
 // Resets, steps until an end condition holds, then scores. Records when `recorder` is not null.
 void run_episode(const Model& model, Data& data, uint64_t seed, Recorder* recorder);
 

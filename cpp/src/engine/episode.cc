@@ -28,7 +28,7 @@ void run_episode(const Model& m, Data& d, uint64_t seed, Recorder* recorder) {
     step(m, d);
     if (recorder) recorder->capture(m, d);
   }
-  m.metric->score(m, d);
+  score_episode(m, d);
 }
 
 void rollout(const Model& m, Data* const* episodes, const uint64_t* seeds, int count, Recorder* const* recorders,
@@ -60,7 +60,7 @@ void rollout(const Model& m, Data* const* episodes, const uint64_t* seeds, int c
       step_advance(m, *active[a]);
       if (Recorder* r = recorder(index[a])) r->capture(m, *active[a]);
       if (active[a]->done) {
-        m.metric->score(m, *active[a]);
+        score_episode(m, *active[a]);
       } else {
         active[kept] = active[a];
         index[kept++] = index[a];

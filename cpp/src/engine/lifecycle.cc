@@ -11,7 +11,42 @@ void count(const Model& m, Data& d, int row, int TeamStats::*stat) {
   ++(d.group_stats[m.agent_group[row]].*stat);
 }
 
+// Sets every entry's final position: the mean over the rows i with owner[i] == k that entered, or over all
+// of them where none did. Entries are few (teams, groups), so a pass over the rows per entry; nothing
+// allocates.
+void mean_positions(const Model& m, const Data& d, std::vector<TeamStats>& stats, const std::vector<int>& owner) {
+  // Waves enter in entry order, every row due at a step together (begin_step), so the rows that entered
+  // are those due no later than the last one that did.
+  const int last_entered = d.next_entry ? m.enter_step[m.entry_order[d.next_entry - 1]] : 0;
+  for (size_t k = 0; k < stats.size(); ++k) {
+    Eigen::Vector3d entered = Eigen::Vector3d::Zero(), waiting = Eigen::Vector3d::Zero();
+    int n_entered = 0, n_waiting = 0;
+    for (int i = 0; i < m.n_agent; ++i) {
+      if (owner[i] != static_cast<int>(k)) continue;
+      if (m.enter_step[i] <= last_entered) {
+        entered += d.pos.col(i);
+        ++n_entered;
+      } else {
+        waiting += d.pos.col(i);
+        ++n_waiting;
+      }
+    }
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();  // an entry without rows stays at the origin
+    if (n_entered) sum = entered / n_entered;
+    else if (n_waiting) sum = waiting / n_waiting;
+    stats[k].final_x = sum.x();
+    stats[k].final_y = sum.y();
+    stats[k].final_z = sum.z();
+  }
+}
+
 }  // namespace
+
+void score_episode(const Model& m, Data& d) {
+  mean_positions(m, d, d.stats, m.agent_team);
+  mean_positions(m, d, d.group_stats, m.agent_group);
+  m.metric->score(m, d);
+}
 
 void begin_step(const Model& m, Data& d) {
   d.events.clear();

@@ -287,7 +287,8 @@ class ParallelEnv(_PettingZooParallelEnv):
 
     def team_stats(self) -> dict:
         """Every team's statistics so far ({team: swarm_evolve.sim.TeamResult}: score, kills, losses, base
-        hits, collisions, shots, hits, survivors), as `swarm-run` reports them at the end."""
+        hits, collisions, shots, hits, survivors, the mean position final_x..z), as `swarm-run` reports them
+        at the end."""
         if self.episode is None:
             raise ValueError("no episode yet; call reset()")
         return self.episode.result().teams
