@@ -87,7 +87,9 @@ YAML_ERRORS = [
      "optimize.gains[1].param: parameter 'altitude_gain' of controller plugin 'simple_aircraft_pid' does not exist; "
      "expected a tunable parameter: heading_kp"),
     ("  weights:\n  - policy: attack\n    copies: per_group\n", "  weightz: []\n", "weightz",
-     "optimize.weightz: unknown key; expected one of team, weights, gains, blocks (did you mean 'weights'?)"),
+     "optimize.weightz: unknown key; expected one of team, weights, gains, blocks, behaviour (did you mean 'weights'?)"),
+    ("  team: blue\n", "  team: blue\n  behaviour: positions\n", "behaviour: positions",
+     "optimize.behaviour: 'positions' is not allowed; expected one of position, outcome, engagement"),
 ]
 
 
@@ -98,6 +100,19 @@ def test_yaml_errors_name_file_line_key_and_expectation(tmp_path, old, new, need
         swarm_evolve.load_mission(path)
     assert str(info.value).startswith(f"{path}:{line_of(path, needle)}: ")
     assert message in str(info.value)
+
+
+def test_the_section_names_a_behaviour_in_either_form_and_the_dump_keeps_it(tmp_path):
+    assert swarm_evolve.load_mission(TUNED.with_suffix(".yaml")).optimize.behaviour == ""  # not named: the default
+    from_yaml = swarm_evolve.load_mission(with_change(tmp_path, YAML, "  team: blue\n", "  team: blue\n  behaviour: "
+                                                      "outcome\n", ".yaml")).optimize
+    from_xml = swarm_evolve.load_mission(with_change(tmp_path, XML, '<optimize team="blue">',
+                                                     '<optimize team="blue" behaviour="outcome">', ".xml")).optimize
+    assert from_yaml == from_xml and from_yaml.behaviour == "outcome"
+    spec = swarm_evolve.load_mission(tmp_path / "m.yaml")
+    path = tmp_path / "dumped.yaml"
+    path.write_text(dump_yaml(spec))
+    assert "behaviour: outcome" in path.read_text() and swarm_evolve.load_mission(path).optimize == spec.optimize
 
 
 def test_a_gain_set_twice_is_refused(tmp_path):

@@ -136,7 +136,7 @@ def test_the_outcome_behaviour_is_per_agent_counts_averaged_over_episodes():
     assert np.all(np.isnan(rows[1]))
 
 
-@pytest.mark.parametrize("options, fragment", [(dict(behaviour="position"), "behaviour must be one of"),
+@pytest.mark.parametrize("options, fragment", [(dict(behaviour="positions"), "behaviour must be one of"),
                                                (dict(agents=0), "agents"), (dict(k=0), "k must"),
                                                (dict(mirrored=False), "unknown option")])
 def test_bad_options_are_refused(options, fragment):

@@ -1,10 +1,12 @@
 """`swarm-evolve --algo ns_es / nsr_es` on the tiny training mission: the loop tells them each sample's BC,
 the archive grows by one per iteration, a run resumes bit for bit, and Ray repeats the local pool's run."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
-from swarm_evolve.train import TrainConfig, Trainer
+from swarm_evolve.train import TrainConfig, Trainer, TrainError
 from swarm_evolve.train.run_folder import load_checkpoint
 from tests.train.test_training import MISSION, untimed
 
@@ -21,7 +23,9 @@ def test_novelty_search_trains_and_resumes_bit_for_bit(tmp_path, algo):
     whole = Trainer(config(tmp_path / "whole", algo, iterations=3), progress=False).run()
     assert [r["iteration"] for r in whole] == [1, 2, 3] and all(np.isfinite(r["train_median"]) for r in whole)
     state = load_checkpoint(tmp_path / "whole")
-    assert state["opt/archive"].shape == (3, 3) and np.all(state["opt/archive"] >= 0)  # outcome: 3 counts
+    archive = state["opt/archive"]  # the default BC, position: progress, offset, then 3 counts per agent
+    assert archive.shape == (3, 5) and np.all(archive[:, 2:] >= 0) and np.all(archive[:, 2:] <= 1)
+    assert np.all(np.abs(archive[:, :2]) < 2)  # the final positions lie about the bases, 500 m apart
     assert state["opt/agent_steps"].sum() == 3 and np.all(state["opt/agent_steps"] >= 1)  # both visited
     out = tmp_path / "resumed"
     first = Trainer(config(out, algo, iterations=1), progress=False).run()
@@ -37,3 +41,32 @@ def test_nsr_es_on_ray_repeats_the_local_pool(ray_cluster, tmp_path):
     local = Trainer(config(tmp_path / "local", "nsr_es", workers=1), progress=False).run()
     on_ray = Trainer(config(tmp_path / "ray", "nsr_es", backend="ray"), progress=False).run()
     assert untimed(on_ray) == untimed(local)
+
+
+def with_text(tmp_path, old: str, new: str) -> str:
+    text = Path(MISSION).read_text()
+    assert old in text
+    path = tmp_path / "mission.yaml"
+    path.write_text(text.replace(old, new, 1))
+    return str(path)
+
+
+NAMED = "optimize:\n  weights:\n  - policy: attack\n  behaviour: outcome\n"
+
+
+@pytest.mark.parametrize("options, size", [({"agents": 2}, 3), ({"agents": 2, "behaviour": "engagement"}, 7)])
+def test_the_mission_names_the_bc_and_option_overrides_it(tmp_path, options, size):
+    mission = with_text(tmp_path, "interactions:", NAMED + "interactions:")
+    Trainer(config(tmp_path / "run", "nsr_es", mission=mission, iterations=1, options=options), progress=False).run()
+    assert load_checkpoint(tmp_path / "run")["opt/archive"].shape == (1, size)  # outcome 3, engagement 7
+
+
+def test_position_on_a_mission_without_an_enemy_base_is_one_clear_error(tmp_path):
+    mission = with_text(tmp_path, "  base: [-300, 0, 0]\n", "  base: [-300, 0, 0]\n  allies: [red]\n")
+    with pytest.raises(TrainError) as info:
+        Trainer(config(tmp_path / "run", "nsr_es", mission=mission), progress=False)
+    assert str(info.value) == (f"{mission}: behaviour 'position' needs an enemy base, and every other team is an ally "
+                               "of 'blue', so nsr_es cannot use behaviour 'position' (nsr_es's default); choose "
+                               "another with --option behaviour=outcome or the mission's optimize.behaviour")
+    Trainer(config(tmp_path / "outcome", "nsr_es", mission=mission, iterations=1,
+                   options={"agents": 2, "behaviour": "outcome"}), progress=False).run()  # another BC trains

@@ -75,7 +75,8 @@ def _optimize(spec: OptimizeSpec) -> dict:
         return {"name": b.name, "algo": b.algo, **{k: v for k, v in given.items() if v is not None}}
 
     return {"team": spec.team, "weights": [dataclasses.asdict(w) for w in spec.weights],
-            "gains": [gain(g) for g in spec.gains], **({"blocks": [block(b) for b in spec.blocks]} if spec.blocks else {})}
+            "gains": [gain(g) for g in spec.gains], **({"blocks": [block(b) for b in spec.blocks]} if spec.blocks else {}),
+            **({"behaviour": spec.behaviour} if spec.behaviour else {})}
 
 
 def dump_yaml(spec: MissionSpec) -> str:

@@ -52,7 +52,7 @@ def build_optimize(ctx, node, entities: tuple[EntitySpec, ...], team_names: list
         blocks.append(_block(ctx, item, path + ("blocks", i), names))
         if blocks[-1].name in (b.name for b in blocks[:-1]):
             raise ctx.fail(path + ("blocks", i, "name"), f"block '{blocks[-1].name}' is set twice", "each block once")
-    return OptimizeSpec(raw["team"], tuple(weights), tuple(gains), tuple(blocks))
+    return OptimizeSpec(raw["team"], tuple(weights), tuple(gains), tuple(blocks), raw["behaviour"])
 
 
 def _block(ctx, node, where: tuple, names: list[str]) -> BlockSpec:

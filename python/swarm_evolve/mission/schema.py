@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from swarm_evolve import _core
+from swarm_evolve.optim.behaviour import BEHAVIOURS, DEFAULT_BEHAVIOUR
 
 REQUIRED = object()
 POSITION_LIMIT = _core.POSITION_LIMIT  # m from the origin, for every position (config.h says why)
@@ -93,6 +94,9 @@ OPTIMIZE = (
     Field("weights", "list", (), sub=WEIGHTS),
     Field("gains", "list", (), sub=GAIN),
     Field("blocks", "list", (), sub=BLOCK),
+    Field("behaviour", "str", "", choices=tuple(BEHAVIOURS),
+          doc="the behaviour characterisation NS-ES and NSR-ES use (docs/training.md); default: "
+          + DEFAULT_BEHAVIOUR + "; --option behaviour= overrides it"),
 )
 
 MISSION = (

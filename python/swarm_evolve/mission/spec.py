@@ -87,6 +87,7 @@ class OptimizeSpec:
     weights: tuple[WeightsSpec, ...]
     gains: tuple[GainSpec, ...]
     blocks: tuple[BlockSpec, ...] = ()
+    behaviour: str = ""  # the novelty optimizers' BC (optim/behaviour.py); "": theirs by default
 
 
 @dataclass(frozen=True)

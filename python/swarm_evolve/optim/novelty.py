@@ -32,7 +32,7 @@ import numpy as np
 
 from .base import (STALE_POPULATION, Optimizer, check_count, check_number, check_population, check_x0, fitness_stats,
                    reject_unknown, seeds_and_signs)
-from .behaviour import check_behaviour
+from .behaviour import DEFAULT_BEHAVIOUR, check_behaviour
 from .es import adam_step
 from .population import Population
 from .shaping import centered_ranks, check_fitness
@@ -84,7 +84,7 @@ class NoveltyES(Optimizer):
         lr: float,
         agents: int = 3,
         k: int = 10,
-        behaviour: str = "outcome",
+        behaviour: str = DEFAULT_BEHAVIOUR,
         **unknown: object,
     ) -> None:
         reject_unknown(type(self), unknown)

@@ -7,6 +7,7 @@ config: resuming from a checkpoint continues bit for bit."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import time
 from dataclasses import dataclass
@@ -21,7 +22,9 @@ from swarm_evolve.evaluate import (EpisodeJob, Evaluator, ExplicitMember, Oppone
 from swarm_evolve.layout import Layout
 from swarm_evolve.mission import load_mission
 from swarm_evolve.mission.dump import content_hash, dump_yaml
-from swarm_evolve.optim.behaviour import behaviour_matrix
+from swarm_evolve.optim import OPTIMIZERS
+from swarm_evolve.optim.base import option_names
+from swarm_evolve.optim.behaviour import FRAMED, BaseFrame, base_frame, behaviour_matrix
 from swarm_evolve.sim import PolicyInfo, Simulator
 from swarm_evolve.train import run_folder as rf
 from swarm_evolve.train.blocks import make_run_optimizer
@@ -142,13 +145,37 @@ class Training:
     def _side(self, team: str, layout: Layout, network: PolicyInfo | None, folder: Path, prefix: str, noise,
               init: str, mission_blocks, settings: TrainConfig, extra_columns: list[str]) -> Side:
         x0 = initial_vector(self.sim, layout, network, init)
+        settings = self._mission_behaviour(settings)
         optimizer = make_run_optimizer(layout, x0, mission_blocks, settings)
+        frame = self._behaviour_frame(getattr(optimizer, "behaviour", None), team, settings)
         blocks = block_columns(layout)
         for name in (rf.METRICS_JSONL, rf.METRICS_CSV):
             rf.inside(self.folder, folder / name)
         metrics = rf.MetricsLog(folder, COLUMNS + extra_columns + blocks)
         slices = dict(layout.slices()) if blocks else {}
-        return Side(team, layout, network, folder, prefix, noise, optimizer, metrics, block_slices=slices)
+        return Side(team, layout, network, folder, prefix, noise, optimizer, metrics, block_slices=slices,
+                    behaviour_frame=frame)
+
+    def _mission_behaviour(self, settings: TrainConfig) -> TrainConfig:
+        """The settings with the mission's optimize.behaviour as the algorithm's `behaviour` option, where the
+        algorithm takes one and --option gave none (--option overrides the mission)."""
+        named = self.mission.optimize.behaviour if self.mission.optimize is not None else ""
+        cls = OPTIMIZERS.get(settings.algo)
+        if not named or cls is None or "behaviour" not in option_names(cls) or "behaviour" in settings.options:
+            return settings
+        return dataclasses.replace(settings, options={**settings.options, "behaviour": named})
+
+    def _behaviour_frame(self, behaviour: str | None, team: str, settings: TrainConfig) -> BaseFrame | None:
+        """The base frame a positional BC is measured in; TrainError where the mission has none for `team`."""
+        if behaviour not in FRAMED:
+            return None
+        try:
+            return base_frame(self.mission, team)
+        except ValueError as error:
+            chosen = "" if "behaviour" in settings.options else f" ({settings.algo}'s default)"
+            raise TrainError(f"{self.mission.source}: {error}, so {settings.algo} cannot use behaviour "
+                             f"'{behaviour}'{chosen}; choose another with --option behaviour=outcome or the "
+                             "mission's optimize.behaviour") from None
 
     # -- state ----------------------------------------------------------------------------------------
     def _save_state(self) -> None:
@@ -305,7 +332,7 @@ class Training:
                 updates[t] = side.optimizer.tell(populations[t], told)
             else:
                 scored = [results[j] for j in games.scored_by[t]]
-                updates[t] = side.optimizer.tell(populations[t], told, behaviour=behaviour_matrix(behaviour, scored, t))
+                updates[t] = side.optimizer.tell(populations[t], told, behaviour=behaviour_matrix(behaviour, scored, t, side.behaviour_frame))
         updated = time.perf_counter()
         self.pairing.told(games, results)
         episodes = sum(len(job.seeds) for job, result in zip(games.jobs, results) if result is not None)

@@ -15,6 +15,7 @@ from swarm_evolve import policy as policy_files
 from swarm_evolve.layout import Layout
 from swarm_evolve.layout.files import load_member, save_member
 from swarm_evolve.optim import Optimizer
+from swarm_evolve.optim.behaviour import BaseFrame
 from swarm_evolve.sim import PolicyInfo, Simulator
 from swarm_evolve.train import run_folder as rf
 
@@ -40,6 +41,7 @@ class Side:
     last_row: dict | None = None
     last_test: tuple[int, float] | None = None  # (iteration, test median)
     block_slices: dict = field(default_factory=dict)
+    behaviour_frame: BaseFrame | None = None  # where the optimizer's BC is positional (optim/behaviour.py)
 
     def ranks(self, iteration: int, fitness: np.ndarray, test_scores) -> bool:
         """Whether this iteration's mean becomes best.npz, by the rule: the best test median; until a test
