@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from swarm_evolve.train import TrainConfig, Trainer, TrainError
-from swarm_evolve.train.run_folder import load_checkpoint
+from swarm_evolve.train.run_folder import load_checkpoint, save_checkpoint
 from tests.train.test_training import MISSION, untimed
 
 
@@ -70,3 +70,15 @@ def test_position_on_a_mission_without_an_enemy_base_is_one_clear_error(tmp_path
                                "another with --option behaviour=outcome or the mission's optimize.behaviour")
     Trainer(config(tmp_path / "outcome", "nsr_es", mission=mission, iterations=1,
                    options={"agents": 2, "behaviour": "outcome"}), progress=False).run()  # another BC trains
+
+
+def test_a_run_whose_archive_holds_another_bc_is_refused_on_resume(tmp_path):
+    """A run started when `outcome` was the default holds 3-entry BCs; `position` (now the default) has 5."""
+    out = tmp_path / "run"
+    Trainer(config(out, "nsr_es", iterations=1, options={"agents": 2}), progress=False).run()
+    state = dict(load_checkpoint(out))
+    state["opt/archive"], state["opt/agent_bc"] = state["opt/archive"][:, 2:], state["opt/agent_bc"][:, 2:]
+    save_checkpoint(out, state)
+    with pytest.raises(TrainError, match=r"the checkpoint's archive holds behaviour characterisations of 3 entries, "
+                                         r"but behaviour 'position' has 5"):
+        Trainer(config(out, "nsr_es", iterations=2, options={"agents": 2}), resume=True, progress=False).run()

@@ -24,7 +24,7 @@ from swarm_evolve.mission import load_mission
 from swarm_evolve.mission.dump import content_hash, dump_yaml
 from swarm_evolve.optim import OPTIMIZERS
 from swarm_evolve.optim.base import option_names
-from swarm_evolve.optim.behaviour import FRAMED, BaseFrame, base_frame, behaviour_matrix
+from swarm_evolve.optim.behaviour import BEHAVIOURS, FRAMED, BaseFrame, base_frame, behaviour_matrix
 from swarm_evolve.sim import PolicyInfo, Simulator
 from swarm_evolve.train import run_folder as rf
 from swarm_evolve.train.blocks import make_run_optimizer
@@ -203,6 +203,7 @@ class Training:
                 raise TrainError(f"{self.folder}: the {self.train.algo} optimizer's state cannot be checkpointed, "
                                  f"so this run cannot be resumed")
             side.optimizer.load_state_dict({k[len(prefix):]: v for k, v in state.items() if k.startswith(prefix)})
+            self._check_archive(side)
             side.best_score = float(state[f"{side.prefix}best_score"])
         self.iteration = int(state["iteration"])
         self.episodes = int(state["episodes"])
@@ -210,6 +211,17 @@ class Training:
         self.pairing.load(state, self.iteration)
         for side in self.sides:
             side.restore(side.metrics.truncate_after(self.iteration))
+
+    def _check_archive(self, side: Side) -> None:
+        """A novelty run's archive must hold BCs of the kind it measures now: a run started when `outcome` was
+        the default holds 3-entry BCs, and `position`'s have 5."""
+        behaviour = getattr(side.optimizer, "behaviour", None)
+        archive = side.optimizer.state_dict().get("archive") if behaviour is not None else None
+        if archive is not None and np.size(archive) and np.shape(archive)[1] != len(BEHAVIOURS[behaviour]):
+            raise TrainError(f"{self.folder}: the checkpoint's archive holds behaviour characterisations of "
+                             f"{np.shape(archive)[1]} entries, but behaviour '{behaviour}' has "
+                             f"{len(BEHAVIOURS[behaviour])}: the run was started with another BC (before 'position' "
+                             "was the default, 'outcome' with 3), so it cannot be resumed on this version")
 
     def _metadata(self, side: Side, iteration: int) -> dict:
         """How the policy was trained: what swarm_evolve.sim checks (the mission hash) and what a reader needs."""
