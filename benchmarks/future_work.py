@@ -69,12 +69,15 @@ def arms(mission: Path) -> dict[str, dict]:
         section = f"weights: [{weights}]" + (f", gains: [{gains}]" if with_gains else "")
         return (f"optimize={{team: blue, {section}}}",)
 
+    # ES (and the gains' GASS) at the defaults these runs were trained with (issue #17's grid), stated so
+    # they reproduce whatever the defaults are now.
+    es = dict(sigma=0.01, lr=0.01)
     return {
-        "shared": dict(),
-        "gains-es": dict(overrides=optimize("{policy: attack}", True)),
-        "gains-gass": dict(overrides=optimize("{policy: attack}", True), blocks={"gains": {"algo": "gass"}}),
-        "roles": dict(overrides=optimize("{policy: attack, copies: per_group}")),
-        "per-agent": dict(overrides=optimize("{policy: attack, copies: per_agent}")),
+        "shared": dict(**es),
+        "gains-es": dict(**es, overrides=optimize("{policy: attack}", True)),
+        "gains-gass": dict(**es, overrides=optimize("{policy: attack}", True), blocks={"gains": {"algo": "gass", "options": {"beta": 4.0}}}),
+        "roles": dict(**es, overrides=optimize("{policy: attack, copies: per_group}")),
+        "per-agent": dict(**es, overrides=optimize("{policy: attack, copies: per_agent}")),
     }
 
 
@@ -118,7 +121,7 @@ def main() -> None:
                 print(f"{arm} seed {seed}: {rows[-1]['iteration']} iterations, {rows[-1]['episodes']} episodes, "
                       f"final test median {final_test(rows):.2f}", flush=True)
     baseline = [untrained(str(mission), s, args.test_episodes, args.workers) for s in range(args.seeds)]
-    header = (f"{mission.name} (base_attack_small, attackers as two groups of five): ES defaults, N "
+    header = (f"{mission.name} (base_attack_small, attackers as two groups of five): ES σ 0.01, Adam step 0.01, N "
               f"{args.population}, {args.iterations} iterations, {args.seeds} run seed(s) per arm, "
               f"{args.test_episodes} held-out test episodes per seed; gains {', '.join(GAINS)} in "
               f"[{GAIN_RANGE[0]:g}, {GAIN_RANGE[1]:g}] x default")

@@ -49,51 +49,77 @@ from swarm_evolve.train import run_folder as rf
 
 @dataclass(frozen=True)
 class Arm:
-    """One arm of a study: an algorithm, its episodes per sample m, and the settings (TrainConfig fields)
-    that differ from the algorithm's defaults; `name` names its run folders and its line."""
+    """One arm of a study: an algorithm, its episodes per sample m, and its settings: σ and lr (TrainConfig
+    fields) and algorithm options. Every arm states them all, so that a run folder reproduces what it was
+    trained with whatever the defaults are now; `name` names its run folders and its line."""
     name: str
     algo: str
     m: int = 1
     settings: tuple[tuple[str, float], ...] = ()
+    options: tuple[tuple[str, object], ...] = ()
 
 
-ES, CEM, GASS = Arm("es", "es"), Arm("cem", "cem"), Arm("gass", "gass")
+# The defaults of issue #17's grid (N 20), which the small and paper studies were trained with.
+ES_17 = (("sigma", 0.01), ("lr", 0.01))
+CEM_17, CEM_17_OPTIONS = (("sigma", 0.02), ("lr", 0.5)), (("elite_frac", 0.2),)
+GASS_17, GASS_17_OPTIONS = (("sigma", 0.02), ("lr", 1.0)), (("beta", 4.0),)
+# The defaults of issue #31's grid (N 300, docs/tuning.md).
+ES_31 = (("sigma", 0.01), ("lr", 0.003))
+CEM_31, CEM_31_OPTIONS = (("sigma", 0.02), ("lr", 1.0)), (("elite_frac", 0.1),)
+GASS_31, GASS_31_OPTIONS = (("sigma", 0.02), ("lr", 1.0)), (("beta", 2.0),)
 STUDIES = {
     "small": dict(mission="missions/base_attack_small.xml", population=300, iterations=150, seeds=3,
-                  test_every=10, arms=(ES, CEM, GASS, Arm("es-m3", "es", m=3),
-                                       Arm("es-sigma0.02", "es", settings=(("sigma", 0.02),)),
-                                       Arm("es-lr0.003", "es", settings=(("lr", 0.003),)))),
+                  test_every=10, arms=(Arm("es", "es", settings=ES_17),
+                                       Arm("cem", "cem", settings=CEM_17, options=CEM_17_OPTIONS),
+                                       Arm("gass", "gass", settings=GASS_17, options=GASS_17_OPTIONS),
+                                       Arm("es-m3", "es", m=3, settings=ES_17),
+                                       Arm("es-sigma0.02", "es", settings=(("sigma", 0.02), ("lr", 0.01))),
+                                       Arm("es-lr0.003", "es", settings=(("sigma", 0.01), ("lr", 0.003))))),
     # The paper ran ES with σ 0.02 (Sec. IV-A); the second ES arm takes the Adam step that did best in the
     # small study.
     "paper": dict(mission="missions/base_attack.xml", population=300, iterations=60, seeds=1,
-                  test_every=5, arms=(Arm("es", "es", settings=(("sigma", 0.02),)), CEM, GASS,
+                  test_every=5, arms=(Arm("es", "es", settings=(("sigma", 0.02), ("lr", 0.01))),
+                                      Arm("cem", "cem", settings=CEM_17, options=CEM_17_OPTIONS),
+                                      Arm("gass", "gass", settings=GASS_17, options=GASS_17_OPTIONS),
                                       Arm("es-lr0.003", "es", settings=(("sigma", 0.02), ("lr", 0.003))))),
+    # Issue #31 §3: the novelty-seeking ES and the Deep GA beside ES, CEM and GASS at the defaults of the
+    # N 300 grid (docs/tuning.md); NSR-ES with its default behaviour, `position`.
+    "families": dict(mission="missions/base_attack_small.xml", population=300, iterations=150, seeds=3,
+                     test_every=10, arms=(Arm("es", "es", settings=ES_31), Arm("cem", "cem", settings=CEM_31,
+                                                                              options=CEM_31_OPTIONS),
+                                          Arm("gass", "gass", settings=GASS_31, options=GASS_31_OPTIONS),
+                                          Arm("nsr_es", "nsr_es", settings=ES_31,
+                                              options=(("agents", 3), ("k", 10), ("behaviour", "position"))),
+                                          Arm("ga", "ga", settings=(("sigma", 0.02), ("lr", 0.2)),
+                                              options=(("candidates", 10),)))),
 }
 # One colour per algorithm, as in the paper's Fig. 4. A variant arm, known by its name's suffix, gets a
 # line style of its own and, where it changes σ or the step, a colour of its own (None: its algorithm's),
 # so that it can be told apart from the algorithm at its defaults.
-COLOURS = {"es": "tab:blue", "cem": "tab:orange", "gass": "tab:green", "sep_cma": "tab:red"}
+COLOURS = {"es": "tab:blue", "cem": "tab:orange", "gass": "tab:green", "sep_cma": "tab:red", "nsr_es": "tab:brown",
+           "ga": "tab:pink"}
 VARIANTS = {"-m3": (None, "--"), "-sigma": ("tab:cyan", ":"), "-lr": ("tab:purple", "-.")}
 
 
 def describe(arm: Arm) -> str:
-    """The arm's settings for the table's header: σ and step, the defaults unless the arm sets them."""
+    """The arm's settings for the table's header: σ, step and options, the defaults unless the arm sets them."""
     chosen = {**OPTIMIZERS[arm.algo].DEFAULTS, **dict(arm.settings)}
-    return f"{arm.name} σ {chosen['sigma']:g} lr {chosen['lr']:g}" + (f" m {arm.m}" if arm.m > 1 else "")
+    options = "".join(f" {k} {v:g}" if isinstance(v, float) else f" {k} {v}" for k, v in arm.options)
+    return f"{arm.name} σ {chosen['sigma']:g} lr {chosen['lr']:g}{options}" + (f" m {arm.m}" if arm.m > 1 else "")
 
 
 def train(mission: str, folder: Path, algo: str, seed: int, population: int, iterations: int, m: int,
-          test_every: int, test_episodes: int, workers: int, **settings) -> list[dict]:
+          test_every: int, test_episodes: int, workers: int, final: bool = True, **settings) -> list[dict]:
     """One run to `iterations` in `folder`; returns its rows up to there. A folder holding the finished run
-    (metrics to `iterations` or beyond, and its final mean) is only read; any other is trained, continued
-    from its checkpoint or, with none, from scratch."""
+    (metrics to `iterations` or beyond, and, unless `final` is False, its final mean) is only read; any
+    other is trained, continued from its checkpoint or, with none, from scratch."""
     config = TrainConfig(mission=mission, out=str(folder), algo=algo, iterations=iterations,
                          population=population, workers=workers, seed=seed, episodes_per_sample=m,
                          test_every=test_every, test_episodes=test_episodes, **settings)
     # The Trainer checks that a folder which exists holds this run (its settings and mission).
     trainer = Trainer(config, resume=(folder / rf.CONFIG).exists(), progress=False)
     rows = read_metrics(folder)
-    if not (rows and rows[-1]["iteration"] >= iterations and (folder / rf.LATEST).exists()):
+    if not (rows and rows[-1]["iteration"] >= iterations and (not final or (folder / rf.LATEST).exists())):
         trainer.run()
         rows = read_metrics(folder)
     return [r for r in rows if r["iteration"] <= iterations]
@@ -312,7 +338,7 @@ def main() -> int:
                 folder = out / f"{arm.name}-seed{seed}"
                 rows = train(mission, folder, arm.algo, seed, n, target, arm.m,
                              args.test_every or study["test_every"], args.test_episodes, args.workers,
-                             **dict(arm.settings))
+                             options=dict(arm.options), **dict(arm.settings))
                 runs.setdefault(arm.name, []).append(rows)
                 print(f"{arm.name} seed {seed}: {rows[-1]['iteration']} iterations, {rows[-1]['episodes']} "
                       f"episodes, final test median {final_test(rows):.2f}", flush=True)

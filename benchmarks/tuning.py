@@ -11,7 +11,9 @@ run's second half. The grid's run seeds are not the studies' (0, 1, 2), so its t
 held-out episodes that report the studies' results, and choosing by them cannot favour those.
 
 Cells run as swarm-evolve run folders under OUT/ALGO/CELL-seedS (learning.py's train: a finished one is only
-read). Writes OUT/grid.md and prints it.
+read, and its metrics.csv is all a cell's score needs). Writes OUT/grid.md and prints it. The repository keeps
+each cell's config.json, mission.yaml and metrics.csv (benchmarks/results/tuning), from which the same
+command with --out benchmarks/results rewrites the same grid.md without training.
 """
 
 from __future__ import annotations
@@ -54,7 +56,8 @@ def run_cell(args, algo: str, cell: dict, seed: int) -> float:
     settings = {k: v for k, v in cell.items() if k in SETTINGS}
     options = {k: v for k, v in cell.items() if k not in SETTINGS}
     rows = train(MISSION, Path(args.out) / algo / f"{tag(cell)}-seed{seed}", algo, seed, args.population,
-                 args.iterations, 1, args.test_every, args.test_episodes, args.workers, options=options, **settings)
+                 args.iterations, 1, args.test_every, args.test_episodes, args.workers, final=False, options=options,
+                 **settings)
     return late_test_mean(rows)
 
 

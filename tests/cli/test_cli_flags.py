@@ -68,7 +68,7 @@ def test_swarm_evolve_prints_every_resolved_setting_first(tmp_path):
     assert f"mission    train_small ({MISSION}), seed 0" in text
     assert "trains     attack[" in text and "parameters, fitness of team blue" in text
     # The algorithm with every option: those given and the defaults not given.
-    assert "algorithm  es: N 4, sigma 0.01, lr 0.01, mirrored True, weight_decay 0.001, optimizer adam" in text
+    assert "algorithm  es: N 4, sigma 0.01, lr 0.003, mirrored True, weight_decay 0.001, optimizer adam" in text
     assert "episodes   4 per iteration (N 4 x m 1), 1 iterations: 4 in all" in text
     assert "workers    1 on backend local" in text
     assert "tests      none" in text

@@ -11,8 +11,9 @@ SS = np.random.SeedSequence
 
 
 def mixed(weights=6, gains=3, population=8):
+    # GASS's β as these tests were written for (its default before the N 300 grid of docs/tuning.md).
     return Blockwise([("w", ES(np.zeros(weights), population=population, sigma=0.1, lr=0.05)),
-                      ("g", GASS(np.ones(gains), population=population, sigma=0.3, lr=0.5, mirrored=True))])
+                      ("g", GASS(np.ones(gains), population=population, sigma=0.3, lr=0.5, beta=4.0, mirrored=True))])
 
 
 def test_a_block_sees_its_slice_of_the_members_and_their_noise():

@@ -182,7 +182,8 @@ class Optimizer:
     mirrored = False
     state: object
     # What `swarm-evolve` passes for sigma and lr when they are not given: each algorithm's own, since lr
-    # means a different thing in each (docs/tuning.md has the grid these come from).
+    # means a different thing in each; and any option a tuning grid chose (docs/tuning.md has the grids).
+    # TrainConfig records them all in config.json, so a run keeps them when a later grid moves one.
     DEFAULTS: dict[str, float] = {}
 
     @property

@@ -27,7 +27,9 @@ class CEM(Optimizer):
     """Diagonal-Gaussian CEM; fitness is maximized and ties among elites are broken by member index."""
 
     name = "cem"
-    DEFAULTS = {"sigma": 0.02, "lr": 0.5}  # initial σ and the smoothing s; 20 % elites (docs/tuning.md)
+    # Initial σ, the smoothing s and the elite fraction: the N 300 grid (issue #31, docs/tuning.md) chose
+    # 10 % elites and no smoothing (s = 1) over three run seeds.
+    DEFAULTS = {"sigma": 0.02, "lr": 1.0, "elite_frac": 0.1}
 
     def __init__(
         self,
@@ -36,7 +38,7 @@ class CEM(Optimizer):
         population: int,
         sigma: float | np.ndarray,
         lr: float | Callable[[int], float] = 1.0,
-        elite_frac: float = 0.2,
+        elite_frac: float = DEFAULTS["elite_frac"],
         extra_std: float | Callable[[int], float] = DEFAULT_EXTRA_STD,
         sigma_floor: float = 0.0,
         mirrored: bool = False,

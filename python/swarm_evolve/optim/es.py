@@ -50,9 +50,9 @@ class ES(Optimizer):
     """OpenAI-style ES with centered-rank shaping and Adam (or plain SGD with ``optimizer="sgd"``)."""
 
     name = "es"
-    # docs/tuning.md: σ 0.01 and Adam step 0.01 did best on base_attack_small at equal budgets (one seed);
-    # benchmarks/learning.py's paper study pins the paper's σ 0.02 (Sec. IV-A) instead.
-    DEFAULTS = {"sigma": 0.01, "lr": 0.01}
+    # docs/tuning.md: the N 300 grid on base_attack_small (issue #31), σ 0.01 and Adam step 0.003 over three
+    # run seeds; the paper flew σ 0.02 (Sec. IV-A).
+    DEFAULTS = {"sigma": 0.01, "lr": 0.003}
 
     def __init__(
         self,

@@ -153,9 +153,9 @@ class GASS(Optimizer):
     """Diagonal-Gaussian GASS. ``shaping`` (fitness -> positive weights) defaults to exp_centered_ranks(f, beta)."""
 
     name = "gass"
-    # Initial σ and the natural-gradient step α in ε-coordinates; α 1 is a full step to the weighted moments
-    # (docs/tuning.md: α 0.5 barely learned at equal budgets).
-    DEFAULTS = {"sigma": 0.02, "lr": 1.0}
+    # Initial σ, the natural-gradient step α in ε-coordinates (α 1 is a full step to the weighted moments)
+    # and the shaping's β: the N 300 grid's winner (docs/tuning.md).
+    DEFAULTS = {"sigma": 0.02, "lr": 1.0, "beta": DEFAULT_GASS_BETA}
 
     def __init__(
         self,

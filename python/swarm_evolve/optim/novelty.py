@@ -33,7 +33,7 @@ import numpy as np
 from .base import (STALE_POPULATION, Optimizer, check_count, check_number, check_population, check_x0, fitness_stats,
                    reject_unknown, seeds_and_signs)
 from .behaviour import DEFAULT_BEHAVIOUR, check_behaviour
-from .es import adam_step
+from .es import ES, adam_step
 from .population import Population
 from .shaping import centered_ranks, check_fitness
 
@@ -73,7 +73,7 @@ class NoveltyES(Optimizer):
     name = "novelty"
     mirrored = True  # always: the members are mirrored pairs (ε, −ε), as ES's
     reward_weight = 0.0
-    DEFAULTS = {"sigma": 0.01, "lr": 0.01}  # ES's, untuned for novelty search (docs/tuning.md)
+    DEFAULTS = ES.DEFAULTS  # ES's, untuned for novelty search (docs/tuning.md)
 
     def __init__(
         self,

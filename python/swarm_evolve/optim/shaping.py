@@ -51,8 +51,9 @@ def centered_ranks(fitness: np.ndarray) -> np.ndarray:
     return average_ranks(f) / (f.size - 1) - 0.5
 
 
-# From the grid in docs/tuning.md (base_attack_small, equal budgets): β 4 beat 8 on average there.
-DEFAULT_GASS_BETA = 4.0
+# From the N 300 grid in docs/tuning.md (issue #31, base_attack_small): with step 1, β 2 level with the next
+# best cell over three run seeds (β 4 before that grid).
+DEFAULT_GASS_BETA = 2.0
 
 
 def exp_centered_ranks(fitness: np.ndarray, beta: float = DEFAULT_GASS_BETA) -> np.ndarray:

@@ -117,9 +117,25 @@ def check(config: TrainConfig) -> TrainConfig:
                           f"files, got {config.init!r}")
     if not isinstance(config.options, dict):
         raise ConfigError(f"options: expected a mapping of algorithm options, got {config.options!r}")
+    # The tuned options are recorded too, so that a run's config.json keeps the values it ran with when a
+    # later grid moves a default (docs/tuning.md).
+    config = dataclasses.replace(config, options={**tuned_options(config.algo), **config.options})
     check_block_settings(config.blocks)
+    config = dataclasses.replace(config, blocks={name: _with_tuned_options(given) for name, given in config.blocks.items()})
     # An absolute mission path keeps a run the same run when it is resumed from another directory.
     return dataclasses.replace(config, mission=str(Path(config.mission).resolve()))
+
+
+def tuned_options(algo: str) -> dict:
+    """The algorithm's options that a grid chose (its DEFAULTS beyond σ and lr)."""
+    return {k: v for k, v in OPTIMIZERS[algo].DEFAULTS.items() if k not in ("sigma", "lr")}
+
+
+def _with_tuned_options(block: dict) -> dict:
+    """A block naming its own algorithm, with that algorithm's tuned options recorded as the run's are."""
+    if "algo" not in block:  # the run's algorithm, whose options the run's `options` already record
+        return block
+    return {**block, "options": {**tuned_options(block["algo"]), **block.get("options", {})}}
 
 
 def check_block_settings(blocks: object) -> None:
@@ -167,6 +183,30 @@ def from_mapping(values: dict, source: str) -> TrainConfig:
     return check(TrainConfig(**values))
 
 
+# Tuned options that config.json did not record before the N = 300 grid (issue #31) made them defaults that
+# can move, with the values every run of that time used: a stored config without one ran with this value.
+UNRECORDED_DEFAULTS = {"cem": {"elite_frac": 0.2}, "gass": {"beta": 4.0}}
+
+
+def as_recorded_today(stored: dict) -> dict:
+    """A stored config.json's settings with the tuned options it did not record filled in as they were
+    then (UNRECORDED_DEFAULTS), for the run's algorithm and for each block naming its own, so an older run
+    folder resumes and compares as the run it was."""
+    def filled(algo: object, settings: dict) -> dict:
+        options = settings.get("options", {})
+        if not isinstance(options, dict) or not isinstance(algo, str):
+            return settings
+        missing = {k: v for k, v in UNRECORDED_DEFAULTS.get(algo, {}).items() if k not in options}
+        return {**settings, "options": {**missing, **options}} if missing else settings
+
+    out = filled(stored.get("algo", "es"), stored)
+    blocks = stored.get("blocks")
+    if isinstance(blocks, dict):
+        out = {**out, "blocks": {name: filled(block.get("algo"), block) if isinstance(block, dict) and "algo" in block
+                                 else block for name, block in blocks.items()}}
+    return out
+
+
 def resume_values(given: dict, out: str | Path) -> dict:
     """The settings to resume the run in `out` with: its config.json, with the settings given now on top.
     So `--resume` needs only what changes; a given setting that is not resumable and differs makes the
@@ -180,7 +220,7 @@ def resume_values(given: dict, out: str | Path) -> dict:
         raise ConfigError(f"{path} is unreadable ({error}); start the run again in another --out") from None
     if not isinstance(stored, dict):
         raise ConfigError(f"{path}: expected a mapping of training settings")
-    return {**stored, **given}
+    return {**as_recorded_today(stored), **given}
 
 
 def read_yaml(path: str | Path) -> dict:

@@ -10,7 +10,7 @@ from swarm_evolve.errors import MissionError
 from swarm_evolve.mission import MissionSpec, load_mission
 from swarm_evolve.mission.dump import dump_yaml
 from swarm_evolve.train import run_folder as rf
-from swarm_evolve.train.config import TrainConfig, TrainError
+from swarm_evolve.train.config import TrainConfig, TrainError, as_recorded_today
 
 
 def prepare_folder(folder: Path, config: TrainConfig, resume: bool, mission: MissionSpec) -> None:
@@ -24,7 +24,9 @@ def prepare_folder(folder: Path, config: TrainConfig, resume: bool, mission: Mis
             stored = json.loads(config_path.read_text())
         except (OSError, ValueError) as error:
             raise TrainError(f"{config_path} is unreadable ({error}); start the run again in another --out") from None
-        stored_identity = {k: v for k, v in stored.items() if k not in config.RESUMABLE}
+        if not isinstance(stored, dict):
+            raise TrainError(f"{config_path} holds no mapping of training settings; start the run again in another --out")
+        stored_identity = {k: v for k, v in as_recorded_today(stored).items() if k not in config.RESUMABLE}
         differing = sorted(k for k in set(stored_identity) | set(config.identity())
                            if stored_identity.get(k) != config.identity().get(k))
         if differing:
