@@ -208,24 +208,31 @@ def write_results(out: Path, header: str, baseline: list[float], runs: dict[str,
     lines += [table_row(f"{arm} ({seeds[0][-1]['episodes']} episodes)", [final_test(r) for r in seeds])
               for arm, seeds in runs.items()]
     if wide is not None:
-        episodes, scores = wide
-        lines += ["", f"The final mean of each run on {episodes} held-out test episodes of its run seed: the median "
-                  f"per seed, with the bootstrap 95 % interval of their mean over seeds; then all the arm's "
-                  f"episodes pooled, their median with quartiles, and a bootstrap 95 % interval of that median "
-                  f"(resampling episodes):", "",
-                  "| arm | median per seed | mean | bootstrap 95 % CI of the mean | pooled median (quartiles) "
-                  "| bootstrap 95 % CI of the pooled median |", "|---|---|---|---|---|---|"]
-        for arm, per_seed in scores.items():
-            pooled = np.concatenate(per_seed)
-            q25, q50, q75 = np.percentile(pooled, [25, 50, 75])
-            low, high = bootstrap_ci(pooled, np.median)
-            lines.append(table_row(arm, [float(np.median(v)) for v in per_seed])
-                         + f" {q50:.2f} ({q25:.2f} to {q75:.2f}) | {low:.2f} to {high:.2f} |")
+        lines += ["", *held_out_lines(*wide, "The final mean of each run")]
     lines += ["", "Test median of the mean at each test point, per seed:", "", *progress_table(runs)]
     table = "\n".join(lines)
     (out / "table.md").write_text(table + "\n")
     plot(runs, out / "curves.png", title)
     return table
+
+
+def held_out_lines(episodes: int, scores: dict[str, list[list[float]]], what: str) -> list[str]:
+    """The held-out table: per arm ({arm: each seed's scores}) the median per seed with the bootstrap 95 %
+    interval of their mean over seeds, then all its episodes pooled, their median with quartiles and a
+    bootstrap 95 % interval of that median (resampling episodes); `what` names the policies scored."""
+    lines = [f"{what} on {episodes} held-out test episodes of its run seed: the median "
+             f"per seed, with the bootstrap 95 % interval of their mean over seeds; then all the arm's "
+             f"episodes pooled, their median with quartiles, and a bootstrap 95 % interval of that median "
+             f"(resampling episodes):", "",
+             "| arm | median per seed | mean | bootstrap 95 % CI of the mean | pooled median (quartiles) "
+             "| bootstrap 95 % CI of the pooled median |", "|---|---|---|---|---|---|"]
+    for arm, per_seed in scores.items():
+        pooled = np.concatenate(per_seed)
+        q25, q50, q75 = np.percentile(pooled, [25, 50, 75])
+        low, high = bootstrap_ci(pooled, np.median)
+        lines.append(table_row(arm, [float(np.median(v)) for v in per_seed])
+                     + f" {q50:.2f} ({q25:.2f} to {q75:.2f}) | {low:.2f} to {high:.2f} |")
+    return lines
 
 
 def plot(runs: dict[str, list[list[dict]]], out: Path, title: str) -> Path:
