@@ -303,6 +303,7 @@ class Mappo:
             self.collector = MultiSyncCollector(factories, self.actor, frames_per_batch=frames, total_frames=-1,
                                                 cat_results=0, num_threads=torch.get_num_threads(),
                                                 num_sub_threads=1, auto_register_policy_transforms=False,
+                                                use_buffers=True,
                                                 weight_sync_schemes={"policy": SharedMemWeightSyncScheme(atomic=True)})
         self._batches = iter(self.collector)
         self.flown = Flown()

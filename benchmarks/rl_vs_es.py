@@ -51,14 +51,21 @@ from learning import held_out_lines, run_study, test_scores, untrained_scores
 from swarm_evolve import build_info
 from swarm_evolve import policy as policy_files
 from swarm_evolve.cli.common import Parser, UserError
-from swarm_evolve.evaluate import LocalPool
+from swarm_evolve.evaluate import EpisodeJob, ExplicitMember, LocalPool, test_seeds
 from swarm_evolve.evaluate.context import rollout
 from swarm_evolve.layout import policy_layout
 from swarm_evolve.mission import load_mission
+from swarm_evolve.mission.dump import content_hash
 from swarm_evolve.optim import OPTIMIZERS
 from swarm_evolve.sim import Simulator
 from swarm_evolve.train import TrainConfig, Trainer
 from swarm_evolve.train import run_folder as rf
+
+# torch's OpenMP threads sleep while they wait instead of spinning (read when torch loads, so before any
+# import of it; the collectors' processes inherit it). Spinning costs MAPPO's update its budget wherever
+# anything else runs: on two loaded cores an update on 2 threads took 13 CPU s and 40 s spinning, 3.3 CPU
+# s and 10 s passive (the same work as on one thread). The engine uses no OpenMP.
+os.environ.setdefault("OMP_WAIT_POLICY", "PASSIVE")
 
 MISSION = "missions/base_attack_small.xml"
 TEAM = "blue"
@@ -266,7 +273,7 @@ def train_mappo(folder: Path, mission: str, seed: int, budget_s: float, cores: i
                 collectors=cores)
     clock, schedule = TrainingClock(budget_s), TestSchedule(test_every_s)
     metrics = MetricsCsv(folder / "metrics.csv", MAPPO_COLUMNS)
-    seeds = test_seeds_of(seed, test_episodes)
+    seeds = tuple(test_seeds(seed, test_episodes))
     collect_s = collect_cpu_s = update_s = 0.0
     terms: dict = {}
     try:
@@ -297,22 +304,14 @@ def train_mappo(folder: Path, mission: str, seed: int, budget_s: float, cores: i
         metrics.close()
         run.close()
     policy_files.save(folder / POLICY, run.policy(), layers=info.layers, activation=info.activation,
-                      metadata={"mission": sim.mission.name, "algo": "mappo", "team": TEAM,
-                                "settings": settings.to_dict(), "seed": seed, "updates": run.updates,
-                                "episodes": run.flown.episodes, "commit": build_info.COMMIT})
-
-
-def test_seeds_of(seed: int, episodes: int) -> tuple[int, ...]:
-    from swarm_evolve.evaluate import test_seeds
-
-    return tuple(test_seeds(seed, episodes))
+                      metadata={"mission": sim.mission.name, "mission_sha256": content_hash(sim.mission),
+                                "algo": "mappo", "team": TEAM, "settings": settings.to_dict(), "seed": seed,
+                                "updates": run.updates, "episodes": run.flown.episodes, "commit": build_info.COMMIT})
 
 
 def engine_scores(pool: LocalPool, layout, vector, seeds) -> list[float]:
     """Blue's scores with `vector` (the policy's whole layout) on `seeds`, by the engine (the pool), as ES's
     test points and learning.py's held-out evaluation score."""
-    from swarm_evolve.evaluate import EpisodeJob, ExplicitMember
-
     job = EpisodeJob(0, TEAM, ExplicitMember(np.asarray(vector, dtype=np.float64)), tuple(seeds))
     return [float(x) for x in pool.evaluate([job])[0].scores[TEAM]]
 

@@ -92,11 +92,12 @@ def test_the_exported_actor_is_the_engine_network_and_scores_the_same():
     assert len(set(engine)) > 1  # the seeds fly different episodes
 
 
-def test_a_few_mappo_updates():
+@pytest.mark.parametrize("collectors", [1, 2])
+def test_a_few_mappo_updates(collectors):
     _, _, info, layout = network(SHORT)
     settings = MappoSettings(n_envs=2, steps_per_batch=50, epochs=2, minibatches=2, critic_cells=(32,))
     run = Mappo(MISSION, tuple(info.layers), layout.initial().astype(np.float32), settings, seed=0,
-                overrides=SHORT)
+                overrides=SHORT, collectors=collectors)
     try:
         before = [p.detach().clone() for p in run.loss.parameters()]
         assert np.array_equal(run.policy(), layout.initial().astype(np.float32))  # ES's starting point
@@ -104,8 +105,15 @@ def test_a_few_mappo_updates():
             batch = run.collect()
             terms = run.update(batch)
             assert all(np.isfinite(v) for v in terms.values())
+        fresh = run.collect()  # flown by the weights of the last update, wherever it was collected
     finally:
         run.close()
+    untrained = make_actor(tuple(info.layers), layout.initial().astype(np.float32), settings.init_log_std)
+    with torch.no_grad():
+        replayed, at_start = (actor.get_dist(fresh).log_prob(fresh[GROUP, "action"]) for actor in (run.actor, untrained))
+    recorded = fresh[GROUP, "sample_log_prob"]
+    assert torch.allclose(replayed, recorded, atol=1e-4)
+    assert (at_start - recorded).abs().max() > 0.1  # what flying the initial weights would have recorded
     assert batch.batch_size == (2, 50)
     advantage, target = batch[GROUP, "advantage"], batch[GROUP, "value_target"]
     assert advantage.shape == (2, 50, run.n_agents, 1) and torch.isfinite(advantage).all()
@@ -115,8 +123,8 @@ def test_a_few_mappo_updates():
     assert done.any()
     assert torch.allclose(target[done], batch["next", GROUP, "reward"][done], atol=1e-6)
     flown = run.flown
-    assert flown.engine_steps == 3 * 2 * 50
-    assert flown.episodes == 2 * (3 * 50 // 40) and len(flown.take_scores()) == flown.episodes
+    assert flown.engine_steps == 4 * 2 * 50
+    assert flown.episodes == 2 * (4 * 50 // 40) and len(flown.take_scores()) == flown.episodes
     assert 0 < flown.samples <= flown.engine_steps * run.n_agents
     assert any(not torch.equal(a, b) for a, b in zip(before, run.loss.parameters()))
     assert run.updates == 3 and not np.array_equal(run.policy(), layout.initial().astype(np.float32))
