@@ -5,23 +5,23 @@ TorchRL's `Collector`, `GAE` and `ClipPPOLoss`. benchmarks/rl_vs_es.py runs it a
 MAPPO is Yu et al. 2022, "The Surprising Effectiveness of PPO in Cooperative Multi-Agent Games" (NeurIPS
 Datasets and Benchmarks): PPO (Schulman et al. 2017, clipped surrogate eq. 7) with one actor shared by
 the team's agents (parameter sharing) and a critic that reads the global state, advantages by GAE
-(Schulman et al. 2016, eq. 16). `MappoSettings`' defaults are that paper's (its Table 8 and the common
-hyper-parameters of its appendix), where it has one for a continuous-action task:
-clip 0.2, γ 0.99, GAE λ 0.95, Adam with step 5e-4 and ε 1e-5, gradient norm clipped at 10, an entropy
-coefficient of 0.01, a Huber value loss, advantages normalised per mini-batch, a few epochs over each
-batch (5) in a few mini-batches (4). Two choices are this project's: the paper normalises values with
-PopArt (here the rewards are multiplied by a fixed 0.1 instead, so returns of a few base hits, 50 each,
-stay in the Huber loss's quadratic range of a few units), and its MLPs have 64 units with layer norms on
-their inputs (here the actor must be the engine's 102-200-200-50-3 tanh network, so that its mean can be
-exported and scored by the engine as ES's policy is; the critic has two layers of 256 tanh units).
+(Schulman et al. 2016, eq. 16). `MappoSettings`' defaults follow that paper's appendix (its common
+hyper-parameters and those of its SMAC runs): clip 0.2, γ 0.99, GAE λ 0.95, Adam with step 5e-4 and
+ε 1e-5, gradient norm clipped at 10, an entropy coefficient of 0.01, a Huber value loss, advantages
+normalised, 5 epochs over each batch. This project's choices: 4 mini-batches per epoch (the paper advises
+few, often 1, on GPU-sized batches); rewards multiplied by a fixed 0.1 in place of the paper's running reward
+or value normalisation, so that TorchRL's Huber loss (δ 1) is the paper's δ 10 on the score's scale;
+the actor is the engine's 102-200-200-50-3 tanh network, not the paper's 64-unit MLPs with layer norms on
+their inputs, so that its mean can be exported and scored by the engine as ES's policy is; the critic
+has two layers of 256 tanh units; batches of 16 episodes x 150 steps (24,000 agent transitions).
 
 The actor: loc = the engine's network without its last tanh, a state-independent log standard deviation
 per output (TorchRL's AddStateIndependentNormalScale), the action tanh(loc + σ ε) (TanhNormal on [-1, 1],
-the env's action space). Its deterministic action tanh(loc) is then exactly the engine network's output
-(the engine applies tanh at every layer, the last included), and the actor starts from the engine's
+the env's action space). Its deterministic action tanh(loc) is then the engine network's output, to
+float32 rounding (the engine applies tanh at every layer, the last included, by its own tanh), and the actor starts from the engine's
 seeded initial weights, the point ES starts from. `export` writes its weights in the engine's layout.
 
-The critic is MAPPO's "agent-specific global state" critic (paper Sec. 4.2): the env's state with a one-hot
+The critic reads the paper's "agent-specific global state": the env's state with a one-hot
 of the agent, one value per agent. A time-limit end is treated as terminal: the state holds the episode's
 clock, and the objective, as ES's, is the score at the time limit, so no value lies beyond it.
 """

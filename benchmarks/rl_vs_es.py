@@ -28,7 +28,8 @@ it without its checkpoint); for the study OUT/table.md and OUT/curves.png. A run
 policy.npz is only re-tabulated; one without (an interrupted run) is run again from scratch. --arms and
 --seeds choose the runs, so a study can be spread over sittings.
 
-Agent-steps count the controlled agents (10) at every engine step of every episode flown, dead ones
+`train_median` is ES's population median of the iteration, and MAPPO's median score of the training
+episodes (sampled actions) that ended since the row before. Agent-steps count the controlled agents (10) at every engine step of every episode flown, dead ones
 included, the same for both arms; MAPPO's `samples` are the live agents' steps it trains on. A route's
 cost per step is its agent-steps per CPU second of the work that flies them: MAPPO's collection (the env,
 the actor's forward pass and TorchRL's collector), ES's episode workers.
