@@ -104,8 +104,10 @@ class SwarmTorchEnv(EnvBase):
     critic's input ("blue", "critic_input") (N, A, state + A), ("blue", "mask") (which agents act now),
     ("blue", "action") (N, A, 3) in [-1, 1], ("blue", "reward") and per-agent done flags (N, A, 1); the
     episode's done (N, 1) at the root. An agent that dies is done at that step; every agent is done when
-    its episode ends (a time limit included, as terminal). VectorEnv resets an ended episode at once;
-    the collector's reset of it then hands out that new episode's first observations.
+    its episode ends (a time limit included, as terminal). VectorEnv resets an ended episode at once, so
+    the next observations of its last step are already the new episode's first (nothing reads them: the
+    step is terminal for every agent), and any reset the collector asks for (of an episode, or of an agent
+    that died) hands out the observations as they are.
 
     Each step's ("episode_score") (N, 1) is blue's score of the episode that ended in it (0 where none
     did), so a batch says what it flew wherever it was collected."""

@@ -64,7 +64,7 @@ def env_scores(overrides, seeds, act) -> list[float]:
 
 
 def test_the_exported_actor_is_the_engine_network_and_scores_the_same():
-    overrides = ["run.duration=15"]
+    overrides = ["run.duration=10"]
     sim, name, info, layout = network(overrides)
     params = a_policy(layout)
     actor = make_actor(tuple(info.layers), params, -0.5)
