@@ -8,8 +8,8 @@ the set-up (the pool's start, the env's compile) are outside it, the same for bo
 
 - `es`: the project's trainer (swarm_evolve.train's Trainer, as benchmarks/learning.py trains), N 300, m 1,
   --es-sigma and --es-lr (default: ES's defaults), on --cores worker processes. It stops after the
-  iteration in which the budget ran out (TrainConfig's `deadline` is another thing: how long a Ray
-  iteration waits for stragglers).
+  iteration in which the budget ran out, so its es-train/config.json's `iterations` is a cap never
+  reached (TrainConfig's `deadline` is another thing: how long a Ray iteration waits for stragglers).
 - `mappo`: MAPPO from TorchRL's pieces (benchmarks/mappo.py, which gives the hyper-parameters and their
   sources), collecting from the env's vector form in this process, torch on --cores threads. It stops
   after the update in which the budget ran out.
