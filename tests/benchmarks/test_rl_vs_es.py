@@ -117,11 +117,22 @@ def test_a_few_mappo_updates(collectors):
     assert batch.batch_size == (2, 50)
     advantage, target = batch[GROUP, "advantage"], batch[GROUP, "value_target"]
     assert advantage.shape == (2, 50, run.n_agents, 1) and torch.isfinite(advantage).all()
+    # GAE ran along each episode's time, per agent (Schulman et al. 2016, eq. 16): recomputed here from
+    # the values it recorded, over the batch's second dimension.
+    reward, done = batch["next", GROUP, "reward"], batch["next", GROUP, "done"].float()
+    value, next_value = batch[GROUP, "state_value"], batch["next", GROUP, "state_value"]
+    delta = reward + settings.gamma * (1 - done) * next_value - value
+    expected = torch.zeros_like(delta)
+    following = torch.zeros_like(delta[:, 0])
+    for t in reversed(range(delta.shape[1])):
+        following = delta[:, t] + settings.gamma * settings.lmbda * (1 - done[:, t]) * following
+        expected[:, t] = following
+    assert torch.allclose(advantage, expected, atol=1e-5)
     # A transition that ends an agent (its death, or its episode's end) is terminal: its value target is
     # its reward alone, nothing bootstrapped past it.
-    done = batch["next", GROUP, "done"]
-    assert done.any()
-    assert torch.allclose(target[done], batch["next", GROUP, "reward"][done], atol=1e-6)
+    ended = done.bool()
+    assert ended.any()
+    assert torch.allclose(target[ended], reward[ended], atol=1e-6)
     flown = run.flown
     assert flown.engine_steps == 4 * 2 * 50
     assert flown.episodes == 2 * (4 * 50 // 40) and len(flown.take_scores()) == flown.episodes
