@@ -38,6 +38,9 @@ set_source_files_properties(cpp/src/engine/dense.cc PROPERTIES COMPILE_OPTIONS -
 # chosen at run time from CPUID, so the file needs no -m flags and builds for any x86-64 target;
 # -Wno-psabi: passing 512-bit vectors between those functions and the baseline's is intended.
 set_source_files_properties(cpp/src/engine/dense_bf16.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast;-Wno-psabi")
+# The int8 kernels (issue #30) likewise carry AVX2 and VNNI as function attributes; their fp32 epilogue
+# shares dense.cc's contraction so that tanh is computed as in the fp32 kernel.
+set_source_files_properties(cpp/src/engine/dense_int8.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=fast;-Wno-psabi")
 target_include_directories(swarm_engine PUBLIC cpp/include PRIVATE cpp/src)
 # Nothing outside the extension calls the engine: hidden symbols make its calls direct (no PLT) and let
 # the compiler inline and specialize across them.

@@ -125,7 +125,7 @@ py::list ModelHandle::policies() const {
     d["activation"] = activation_name(net.activation);
     d["n_params"] = net.n_params;
     d["copies"] = net.copies;
-    d["precision"] = kPrecisionNames[net.kernel == DenseKernel::Fp32 ? 0 : 1];  // as run, after any fallback
+    d["precision"] = kPrecisionNames[is_int8(net.kernel) ? 2 : is_bf16(net.kernel) ? 1 : 0];  // as run
     d["kernel"] = dense_kernel_name(net.kernel);
     std::vector<std::string> teams;
     for (int t : net.teams) teams.push_back(model->teams[t].name);

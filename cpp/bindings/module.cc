@@ -65,7 +65,7 @@ PYBIND11_MODULE(_core, m) {
   m.attr("STAGE_NAMES") = stages;
   m.attr("ACTIVATIONS") = py::make_tuple(kActivationNames[0], kActivationNames[1], kActivationNames[2]);
   m.attr("STAT_NAMES") = stat_names();
-  m.attr("PRECISIONS") = py::make_tuple(kPrecisionNames[0], kPrecisionNames[1]);
+  m.attr("PRECISIONS") = py::make_tuple(kPrecisionNames[0], kPrecisionNames[1], kPrecisionNames[2]);
   m.attr("DEFAULT_POLICY_NAME") = kDefaultPolicyName;
   m.attr("DEFAULT_POLICY_HIDDEN") =
       py::make_tuple(kDefaultPolicyHidden[0], kDefaultPolicyHidden[1], kDefaultPolicyHidden[2]);

@@ -13,7 +13,7 @@ namespace swarm::bindings {
 namespace {
 
 constexpr uint32_t kMagic = 0x53574d44;  // "SWMD"
-constexpr uint32_t kFormat = 1;          // bump when the visitor's field list changes
+constexpr uint32_t kFormat = 2;          // bump when the visitor's field list changes
 
 class Writer {
  public:
@@ -131,6 +131,10 @@ void visit(IO& io, D& d) {
       io.matrix(layer.weights);
       io.matrix(layer.bias);
       io.vector(layer.weights_bf16);
+      io.scalar(layer.k_quad);
+      io.vector(layer.weights_i8);
+      io.vector(layer.row_scale);
+      io.vector(layer.row_offset);
     }
     io.scalar(b.weights_id);
     io.vector(b.live);

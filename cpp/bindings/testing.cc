@@ -138,6 +138,24 @@ void bind_testing(py::module_& t) {
       if (name == dense_kernel_name(static_cast<DenseKernel>(k))) return set_bf16_kernel_cap(k);
     throw std::invalid_argument("unknown kernel '" + name + "' (amx_bf16, avx512_bf16, fp32 or none)");
   }, py::arg("kernel"), "Caps the bf16 kernel of models compiled afterwards ('none' lifts the cap).");
+  t.def("int8_kernels", [] {
+    std::vector<std::string> out;
+    for (int k = 0; k < kDenseKernelCount; ++k)
+      if (is_int8(static_cast<DenseKernel>(k)) && int8_kernel_runs(static_cast<DenseKernel>(k)))
+        out.push_back(dense_kernel_name(static_cast<DenseKernel>(k)));
+    return out;
+  }, "The int8 kernels this CPU runs, the scalar one first; an int8 policy gets the last unless one is forced.");
+  t.def("set_int8_kernel", [](const std::string& name) {
+    if (name == "auto") return set_int8_kernel(-1);
+    for (int k = 0; k < kDenseKernelCount; ++k) {
+      const auto kernel = static_cast<DenseKernel>(k);
+      if (!is_int8(kernel) || name != dense_kernel_name(kernel)) continue;
+      if (!int8_kernel_runs(kernel)) throw std::invalid_argument("kernel '" + name + "' does not run on this CPU");
+      return set_int8_kernel(k);
+    }
+    throw std::invalid_argument("unknown int8 kernel '" + name +
+                                "' (int8_scalar, int8_avx2, int8_avx_vnni, int8_avx512_vnni or auto)");
+  }, py::arg("kernel"), "Forces the int8 kernel of models compiled afterwards ('auto' lifts it).");
   t.def("peak_gflops", [](const std::string& name, double seconds) {
     for (int k = 0; k < 3; ++k) {
       const auto kernel = static_cast<DenseKernel>(k);

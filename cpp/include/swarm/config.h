@@ -23,7 +23,7 @@ constexpr double kPositionLimit = 1e6;
 // The names PolicyConfig::activation takes, in the order of Activation (dense.h).
 constexpr const char* kActivationNames[3] = {"tanh", "relu", "linear"};
 // The policy precisions a mission may ask for (issue #21; docs/performance.md).
-constexpr const char* kPrecisionNames[2] = {"fp32", "bf16"};
+constexpr const char* kPrecisionNames[3] = {"fp32", "bf16", "int8"};
 // What a neural group that names no policy runs, shared by all such groups: the paper's network,
 // obs-200-200-50-outputs, tanh (the activation's default).
 constexpr const char* kDefaultPolicyName = "default";
@@ -138,7 +138,8 @@ inline const FieldTable<PolicyConfig>& fields<PolicyConfig>() {
       F("layers", &PolicyConfig::layers, "layer sizes, input first").required(),
       F("activation", &PolicyConfig::activation).one_of({std::begin(kActivationNames), std::end(kActivationNames)}),
       F("precision", &PolicyConfig::precision,
-        "bf16: weights and activations in bf16, fp32 sums, on AMX or AVX-512 BF16 (docs/performance.md)")
+        "bf16: weights and activations in bf16, fp32 sums, on AMX or AVX-512 BF16; int8: weights per output "
+        "row in int8, activations per column in 7 bits, exact integer sums (docs/performance.md)")
           .one_of({std::begin(kPrecisionNames), std::end(kPrecisionNames)}),
       F("copies", &PolicyConfig::copies, "networks, one per agent that runs it, or 1").set_by_layout(),
   };

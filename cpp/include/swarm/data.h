@@ -82,6 +82,12 @@ struct PolicyScratch {
   std::vector<float*> out;              // (columns)
   std::vector<float*> result;           // (columns) where each column's network outputs go
   std::vector<std::vector<uint16_t>> bf16;  // bf16 kernels: per layer, its input rows (swarm/dense.h)
+  // int8 kernels: per layer, its inputs' 7-bit rows (k_quad bytes a column) and scales (one a column);
+  // one column tile's int32 sums and one column's outputs before they are quantised (swarm/dense.h).
+  std::vector<std::vector<uint8_t>> int8_rows;
+  std::vector<std::vector<float>> int8_scales;
+  std::vector<int32_t> int8_sums;
+  std::vector<float> int8_values;
 };
 
 // One policy network in one episode: its parameters packed for the dense kernel (swarm/dense.h), the

@@ -42,8 +42,15 @@ inline int panels_for(int rows) { return (rows + kPanel - 1) / kPanel; }
 // kernels (dense_bf16.cc) round the weights to bf16 once per episode, keep activations in bf16 and
 // accumulate in fp32: Bf16Amx on AMX tiles, Bf16Avx512 with AVX-512 BF16 dot products. Each is
 // fixed-order per output column, so batch-independent; the two bf16 kernels sum in different orders
-// and may differ from each other in the last bits.
-enum class DenseKernel { Fp32 = 0, Bf16Avx512 = 1, Bf16Amx = 2 };
+// and may differ from each other in the last bits. The int8 kernels (dense_int8.cc, issue #30) sum exact
+// integer products, so all four give the same bits: Int8Scalar in portable C++, Int8Avx2 with VPMADDUBSW
+// + VPMADDWD, Int8AvxVnni and Int8Avx512Vnni with VPDPBUSD (its VEX and EVEX encodings).
+enum class DenseKernel { Fp32 = 0, Bf16Avx512 = 1, Bf16Amx = 2, Int8Scalar = 3, Int8Avx2 = 4, Int8AvxVnni = 5,
+                         Int8Avx512Vnni = 6 };
+constexpr int kDenseKernelCount = 7;
+
+inline bool is_bf16(DenseKernel k) { return k == DenseKernel::Bf16Avx512 || k == DenseKernel::Bf16Amx; }
+inline bool is_int8(DenseKernel k) { return k >= DenseKernel::Int8Scalar; }
 
 // Inputs of a bf16 layer are summed in chunks of kBf16Chunk (one AMX tile row of 64 bytes); `in` is
 // padded with zeros to a whole number of chunks.
@@ -62,6 +69,16 @@ struct PackedLayer {
   // consecutive pairs q of one panel are one 1 KiB AMX B tile.
   int k_pad = 0;
   std::vector<uint16_t> weights_bf16;
+  // int8 kernels only (else empty), quantised once per episode (dense_int8.cc): each output row o has the
+  // symmetric scale row_scale[o] = max_k |W(o, k)| / 127 and weights Q(o, k) = round(W(o, k) / row_scale[o])
+  // in [-127, 127], in panels of kInt8Panel rows by quads of inputs: with kq = k_quad / 4,
+  // weights_i8[((p * kq + q) * kInt8Panel + r) * 4 + i] = Q(p * kInt8Panel + r, 4 q + i), zero-padded.
+  // row_offset[o] = 64 * sum_k Q(o, k), the share of the activations' zero point 64 in each sum.
+  // row_scale and row_offset hold panels_for(out) * kPanel rows, zero past `out`.
+  int k_quad = 0;
+  std::vector<int8_t> weights_i8;
+  std::vector<float> row_scale;
+  std::vector<int32_t> row_offset;
 };
 
 // Sizes `layer` for an (out x in) layer; packing then writes in place.
@@ -99,8 +116,49 @@ void dense_forward_bf16(DenseKernel kernel, const PackedLayer& layer, Activation
 // Converts n fp32 columns x[j] (in floats) to bf16 rows of k_pad, zero-padded, `stride` apart.
 void to_bf16_rows(DenseKernel kernel, const float* const* x, int n, int in, int k_pad, uint16_t* rows, int stride);
 
+// ---- int8 (dense_int8.cc) ----------------------------------------------------------------------------
+// A layer's inputs are quantised per column to 7 bits: with m = max_k |x_k|, scale m / 63 and codes
+// u_k = round(x_k * 63 / m) + 64 in [1, 127] (unsigned, zero point 64), rows of k_quad bytes. A product
+// pair of VPMADDUBSW is then at most 2 * 127 * 127 = 32,258 in magnitude, inside its saturating int16.
+constexpr int kInt8Panel = 8;         // output rows per int8 weight panel: one 256-bit vector of int32 sums
+constexpr int kInt8TileColumns = 4;   // columns the kernels compute together
+constexpr int kInt8ZeroPoint = 64;
+// The most inputs an int8 layer may have: its int32 sums stay below 2^31 (127 * 127 * in).
+constexpr int kInt8MaxInputs = 133000;
+inline int int8_k_quad(int in) { return (in + 3) / 4 * 4; }
+inline int int8_panels(int out) { return (out + kInt8Panel - 1) / kInt8Panel; }
+
+// Sizes the int8 panels too (for networks run by an int8 kernel); pack_layer then fills them.
+void size_layer_int8(PackedLayer& layer);
+// Quantises the weights of one layer of the parameter layout into its sized int8 panels.
+void pack_layer_int8(PackedLayer& layer, const float* params);
+
+// The int8 kernel for this machine, detected once from CPUID (Int8Avx512Vnni, else Int8AvxVnni, else
+// Int8Avx2, else Int8Scalar), or the one a test forced; and whether a kernel can run here.
+DenseKernel int8_kernel_available();
+bool int8_kernel_runs(DenseKernel kernel);
+// Tests only: forces the int8 kernel of networks compiled afterwards (it must run here); -1 lifts it.
+void set_int8_kernel(int kernel);
+
+// Quantises n fp32 columns x[j] (in floats) into 7-bit rows (`stride` bytes apart) and their scales.
+void quantize_columns_int8(const float* const* x, int n, int in, uint8_t* rows, int stride, float* scales);
+
+// Working memory of one int8 layer: the int32 sums of one column tile and one column's activations.
+struct Int8Buffers {
+  int32_t* sums;    // kInt8TileColumns * panels_for(out) * kPanel
+  float* values;    // panels_for(out) * kPanel
+};
+
+// An int8 layer over n columns: x rows (layer.k_quad bytes, `x_stride` apart) with their scales in.
+// Outputs, per column, panels_for(out) * kPanel values: quantised into y_rows / y_scales (the next
+// layer's input) when y_rows is given, else as fp32 into y[j].
+void dense_forward_int8(DenseKernel kernel, const PackedLayer& layer, Activation activation, const uint8_t* x,
+                        int x_stride, const float* x_scales, int n, uint8_t* y_rows, int y_stride, float* y_scales,
+                        float* const* y, Int8Buffers buffers);
+
 // Benchmarks only: one core's measured arithmetic peak, GFLOP/s, for the instructions a kernel uses
-// (fp32: the fp32 kernel's vector FMA as this build compiles it); `kernel` must be available.
+// (fp32: the fp32 kernel's vector FMA as this build compiles it); `kernel` must be fp32 or an available
+// bf16 kernel.
 double peak_gflops(DenseKernel kernel, double seconds);
 
 // tanh on one float, as dense_forward computes it (within 6 ulp, dense_math.h; tests/policy/test_mlp.py).

@@ -66,7 +66,8 @@ struct PolicyNet {
   std::vector<int> layers;  // sizes, input first
   Activation activation = Activation::Tanh;
   // The precision the mission asked for, and the kernel that runs it on this machine (swarm/dense.h):
-  // bf16 gets Bf16Amx or Bf16Avx512 where present, else Fp32 and precision_fallback (a warning).
+  // bf16 gets Bf16Amx or Bf16Avx512 where present, else Fp32 and precision_fallback (a warning); int8
+  // gets the best int8 kernel this CPU runs (the scalar one at least).
   std::string precision = "fp32";
   DenseKernel kernel = DenseKernel::Fp32;
   bool precision_fallback = false;

@@ -111,6 +111,7 @@ void pack_layer(PackedLayer& layer, const float* params) {
     for (int k = 0; k < in; ++k) layer.weights[(static_cast<size_t>(p) * in + k) * kFp32Panel + r] = params[o * in + k];
     layer.bias[o] = params[static_cast<size_t>(out) * in + o];
   }
+  if (!layer.weights_i8.empty()) pack_layer_int8(layer, params);
   if (layer.weights_bf16.empty()) return;
   // The bf16 panels (swarm/dense.h): weights rounded once per episode, here.
   const int kp = layer.k_pad / 2;

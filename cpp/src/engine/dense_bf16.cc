@@ -330,6 +330,10 @@ const char* dense_kernel_name(DenseKernel kernel) {
     case DenseKernel::Fp32: return "fp32";
     case DenseKernel::Bf16Avx512: return "avx512_bf16";
     case DenseKernel::Bf16Amx: return "amx_bf16";
+    case DenseKernel::Int8Scalar: return "int8_scalar";
+    case DenseKernel::Int8Avx2: return "int8_avx2";
+    case DenseKernel::Int8AvxVnni: return "int8_avx_vnni";
+    case DenseKernel::Int8Avx512Vnni: return "int8_avx512_vnni";
   }
   return "?";
 }
@@ -458,6 +462,7 @@ double peak_gflops(DenseKernel kernel, double seconds) {
     case DenseKernel::Fp32: return gflops_for(seconds, 2.0 * kNativeLanes * kFp32PeakChains, fp32_rounds);
     case DenseKernel::Bf16Avx512: return gflops_for(seconds, 64.0 * kPeakChains, bf16_rounds);
     case DenseKernel::Bf16Amx: return gflops_for(seconds, 4.0 * 16384, amx_rounds);
+    default: break;  // the int8 kernels have no peak microkernel
   }
   return 0;
 }

@@ -66,12 +66,21 @@ PolicyNet make_policy_net(const PolicyConfig& c, uint64_t mission_seed) {
   net.name = c.name;
   net.layers = c.layers;
   net.activation = parse_activation(c);
-  if (c.precision != kPrecisionNames[0] && c.precision != kPrecisionNames[1])
-    throw std::invalid_argument("policy '" + c.name + "' has unknown precision '" + c.precision + "' (fp32 or bf16)");
+  if (std::find(std::begin(kPrecisionNames), std::end(kPrecisionNames), c.precision) == std::end(kPrecisionNames))
+    throw std::invalid_argument("policy '" + c.name + "' has unknown precision '" + c.precision +
+                                "' (fp32, bf16 or int8)");
   net.precision = c.precision;
   if (c.precision == kPrecisionNames[1]) {
     net.kernel = bf16_kernel_available();
     net.precision_fallback = net.kernel == DenseKernel::Fp32;
+  }
+  if (c.precision == kPrecisionNames[2]) {
+    for (size_t l = 0; l + 1 < c.layers.size(); ++l)
+      if (c.layers[l] > kInt8MaxInputs)
+        throw std::invalid_argument("policy '" + c.name + "' has precision int8 and a layer of " +
+                                    std::to_string(c.layers[l]) + " inputs: at most " +
+                                    std::to_string(kInt8MaxInputs) + " (its int32 sums)");
+    net.kernel = int8_kernel_available();
   }
   if (c.copies < 1) throw std::invalid_argument("policy '" + c.name + "' has " + std::to_string(c.copies) + " copies");
   net.copies = c.copies;
@@ -148,10 +157,26 @@ void size_policy_scratch(const PolicyNet& net, int columns, PolicyScratch& s) {
   // bf16 kernels: each layer's input rows in bf16 (row 0: the observations, converted), one row per
   // column, whole 16-row AMX tiles; zeroed here, so the padding past each layer's inputs stays zero.
   s.bf16.clear();
-  if (net.kernel != DenseKernel::Fp32) {
+  if (is_bf16(net.kernel)) {
     const int rows = (columns + 15) / 16 * 16;
     for (size_t l = 0; l + 1 < net.layers.size(); ++l)
       s.bf16.emplace_back(static_cast<size_t>(rows) * bf16_k_pad(net.layers[l]), uint16_t{0});
+  }
+  // int8 kernels: each layer's input rows of 7-bit codes (row 0: the observations, quantised) and their
+  // scales, zeroed here, so the padding past each layer's inputs stays zero.
+  s.int8_rows.clear();
+  s.int8_scales.clear();
+  s.int8_sums.clear();
+  s.int8_values.clear();
+  if (is_int8(net.kernel)) {
+    int widest = 0;
+    for (size_t l = 0; l + 1 < net.layers.size(); ++l) {
+      s.int8_rows.emplace_back(static_cast<size_t>(columns) * int8_k_quad(net.layers[l]), uint8_t{0});
+      s.int8_scales.emplace_back(columns, 0.0f);
+      widest = std::max(widest, panels_for(net.layers[l + 1]) * kPanel);
+    }
+    s.int8_sums.assign(static_cast<size_t>(kInt8TileColumns) * widest, 0);
+    s.int8_values.assign(widest, 0.0f);
   }
   s.in.assign(columns, nullptr);
   s.out.assign(columns, nullptr);
@@ -171,7 +196,8 @@ void size_policy_buffers(const PolicyNet& net, PolicyBuffers& b) {
   b.layers.resize(depth * net.copies);
   for (size_t l = 0; l < b.layers.size(); ++l) {
     size_layer(b.layers[l], net.layers[l % depth], net.layers[l % depth + 1]);
-    if (net.kernel != DenseKernel::Fp32) size_layer_bf16(b.layers[l]);
+    if (is_bf16(net.kernel)) size_layer_bf16(b.layers[l]);
+    if (is_int8(net.kernel)) size_layer_int8(b.layers[l]);
   }
   b.live.assign(net.rows.size(), -1);
   b.live_copy.assign(net.rows.size(), 0);
@@ -197,7 +223,20 @@ void pack_policy(std::vector<PackedLayer>& layers, const float* values) {
 void mlp_forward(const PolicyNet& net, const PackedLayer* layers, const float* const* x, float* const* y, int n,
                  PolicyScratch& s) {
   const size_t last = net.layers.size() - 2;
-  if (net.kernel != DenseKernel::Fp32) {
+  if (is_int8(net.kernel)) {
+    // int8: the observations quantised to rows, then every layer from rows to rows, the last to y.
+    const Int8Buffers buffers{s.int8_sums.data(), s.int8_values.data()};
+    quantize_columns_int8(x, n, layers[0].in, s.int8_rows[0].data(), layers[0].k_quad, s.int8_scales[0].data());
+    for (size_t l = 0; l <= last; ++l) {
+      const bool hidden = l < last;
+      dense_forward_int8(net.kernel, layers[l], net.activation, s.int8_rows[l].data(), layers[l].k_quad,
+                         s.int8_scales[l].data(), n, hidden ? s.int8_rows[l + 1].data() : nullptr,
+                         hidden ? layers[l + 1].k_quad : 0, hidden ? s.int8_scales[l + 1].data() : nullptr, y,
+                         buffers);
+    }
+    return;
+  }
+  if (is_bf16(net.kernel)) {
     // bf16: the observations rounded to bf16 rows, then every layer from rows to rows, the last to y.
     to_bf16_rows(net.kernel, x, n, layers[0].in, layers[0].k_pad, s.bf16[0].data(), layers[0].k_pad);
     for (size_t l = 0; l <= last; ++l) {
