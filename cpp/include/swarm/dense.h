@@ -121,7 +121,7 @@ void to_bf16_rows(DenseKernel kernel, const float* const* x, int n, int in, int 
 // u_k = round(x_k * 63 / m) + 64 in [1, 127] (unsigned, zero point 64), rows of k_quad bytes. A product
 // pair of VPMADDUBSW is then at most 2 * 127 * 127 = 32,258 in magnitude, inside its saturating int16.
 constexpr int kInt8Panel = 8;         // output rows per int8 weight panel: one 256-bit vector of int32 sums
-constexpr int kInt8TileColumns = 4;   // columns the kernels compute together
+constexpr int kInt8TileColumns = 8;   // the most columns the kernels compute together
 constexpr int kInt8ZeroPoint = 64;
 // The most inputs an int8 layer may have: its int32 sums stay below 2^31 (127 * 127 * in).
 constexpr int kInt8MaxInputs = 133000;

@@ -35,6 +35,7 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include "engine/cpu_features.h"
 #include "engine/dense_math.h"
 #include "swarm/dense.h"
 
@@ -48,18 +49,11 @@ using namespace dense_math;
 
 // ---- CPU detection --------------------------------------------------------------------------------
 
-uint64_t xgetbv0() {
-  uint32_t lo, hi;
-  __asm__ volatile("xgetbv" : "=a"(lo), "=d"(hi) : "c"(0));
-  return (static_cast<uint64_t>(hi) << 32) | lo;
-}
-
 // AVX-512 BF16: CPUID.(EAX=7,ECX=1):EAX[5], with AVX-512 F/BW/VL (CPUID.(7,0):EBX[16,30,31]) and the OS
 // saving the ZMM state (XCR0 bits 1, 2, 5, 6, 7; SDM Vol. 1, 15.2 "Detection of AVX-512 support").
 bool has_avx512_bf16() {
   unsigned a = 0, b = 0, c = 0, d = 0;
-  if (!__get_cpuid(1, &a, &b, &c, &d) || !(c & (1u << 27))) return false;  // OSXSAVE
-  if ((xgetbv0() & 0xE6) != 0xE6) return false;
+  if (!os_saves(0xE6)) return false;
   if (!__get_cpuid_count(7, 0, &a, &b, &c, &d)) return false;
   const bool f = b & (1u << 16), bw = b & (1u << 30), vl = b & (1u << 31);
   if (!(f && bw && vl) || a < 1) return false;

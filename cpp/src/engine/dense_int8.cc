@@ -51,6 +51,15 @@ constexpr float kWeightLevels = 127.0f;               // weights in [-127, 127]
 constexpr float kCodeLevels = 63.0f;                  // activations in [-63, 63] before the zero point
 // Below this a column's largest input is taken as zero: 63 / m would overflow float (m < 3.7e-37).
 constexpr float kSmallestScaled = 0x1p-100f;
+#ifndef SWARM_INT8_TILE_PANELS
+#define SWARM_INT8_TILE_PANELS 1
+#endif
+constexpr int kInt8TilePanels = SWARM_INT8_TILE_PANELS;
+#ifndef SWARM_INT8_TILE_COLUMNS
+#define SWARM_INT8_TILE_COLUMNS 8
+#endif
+constexpr int kTileColumns = SWARM_INT8_TILE_COLUMNS;
+static_assert(kTileColumns <= kInt8TileColumns, "a tile's sums fit Int8Buffers::sums");
 
 // ---- CPU detection --------------------------------------------------------------------------------
 
@@ -156,23 +165,33 @@ SWARM_INT8_TILE(tile_avx_vnni, SWARM_TARGET_AVX_VNNI, step_avx_vnni)
 SWARM_INT8_TILE(tile_avx512_vnni, SWARM_TARGET_AVX512_VNNI, step_avx512_vnni)
 #undef SWARM_INT8_TILE
 
-constexpr int kTilePanels = 2;
 using TileFn = void (*)(const PackedLayer&, int, const uint8_t*, int, int32_t*, int);
-using TileTable = std::array<std::array<TileFn, kInt8TileColumns>, kTilePanels>;
+using TileTable = std::array<std::array<TileFn, kTileColumns>, kInt8TilePanels>;
 
-#define SWARM_INT8_TABLE(NAME)                                                                             \
-  TileTable{{{&NAME<1, 1>, &NAME<1, 2>, &NAME<1, 3>, &NAME<1, 4>}, {&NAME<2, 1>, &NAME<2, 2>, &NAME<2, 3>, &NAME<2, 4>}}}
-static_assert(kInt8TileColumns == 4 && kTilePanels == 2, "the tile tables list 2 x 4 tiles");
-const TileTable kAvx2Tiles = SWARM_INT8_TABLE(tile_avx2);
-const TileTable kAvxVnniTiles = SWARM_INT8_TABLE(tile_avx_vnni);
-const TileTable kAvx512VnniTiles = SWARM_INT8_TABLE(tile_avx512_vnni);
+// kTiles[P - 1][C - 1]: the tile of P panels by C columns.
+#define SWARM_INT8_TABLE(NAME)                                                                               \
+  template <int P, int... C>                                                                                  \
+  constexpr std::array<TileFn, kTileColumns> NAME##_row(std::integer_sequence<int, C...>) {               \
+    return {&NAME<P, C + 1>...};                                                                              \
+  }                                                                                                           \
+  template <int... P>                                                                                         \
+  constexpr TileTable NAME##_table(std::integer_sequence<int, P...>) {                                        \
+    return {NAME##_row<P + 1>(std::make_integer_sequence<int, kTileColumns>{})...};                           \
+  }
+SWARM_INT8_TABLE(tile_avx2)
+SWARM_INT8_TABLE(tile_avx_vnni)
+SWARM_INT8_TABLE(tile_avx512_vnni)
 #undef SWARM_INT8_TABLE
+constexpr auto kPanelRange = std::make_integer_sequence<int, kInt8TilePanels>{};
+constexpr TileTable kAvx2Tiles = tile_avx2_table(kPanelRange);
+constexpr TileTable kAvxVnniTiles = tile_avx_vnni_table(kPanelRange);
+constexpr TileTable kAvx512VnniTiles = tile_avx512_vnni_table(kPanelRange);
 
 template <const TileTable& kTiles>
 void product_vector(const PackedLayer& layer, const uint8_t* x, int x_stride, int columns, int32_t* sums, int stride) {
   const int panels = int8_panels(layer.out);
-  for (int p0 = 0; p0 < panels; p0 += kTilePanels)
-    kTiles[std::min(kTilePanels, panels - p0) - 1][columns - 1](layer, p0, x, x_stride, sums, stride);
+  for (int p0 = 0; p0 < panels; p0 += kInt8TilePanels)
+    kTiles[std::min(kInt8TilePanels, panels - p0) - 1][columns - 1](layer, p0, x, x_stride, sums, stride);
 }
 
 ProductFn product_for(DenseKernel kernel) {
@@ -187,7 +206,6 @@ ProductFn product_for(DenseKernel kernel) {
 // ---- The epilogue and the quantiser (this build's baseline target, the same for every kernel) -------
 
 typedef int32_t NativeInt __attribute__((vector_size(kNativeLanes * sizeof(int32_t))));
-typedef uint8_t NativeBytes __attribute__((vector_size(kNativeLanes)));
 
 // Rounds to the nearest integer, ties to even (CVTPS2DQ under the default MXCSR; Intel SDM Vol. 2A).
 inline NativeInt round_to_int(NativeVec v) {
@@ -201,56 +219,96 @@ inline NativeInt round_to_int(NativeVec v) {
 }
 inline int32_t round_to_int(float v) { return _mm_cvtss_si32(_mm_set_ss(v)); }
 
+// The lanes of q (codes in [1, 127]) as bytes at row, by saturating packs (GCC's generic conversion of
+// the vector to bytes goes lane by lane through general registers).
+inline void store_codes(uint8_t* row, NativeInt q) {
+#if defined(__AVX512F__)
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(row), _mm512_cvtepi32_epi8(reinterpret_cast<__m512i>(q)));
+#elif defined(__AVX__)
+  const __m256i v = reinterpret_cast<__m256i>(q);
+  const __m128i pairs = _mm_packs_epi32(_mm256_castsi256_si128(v), _mm256_extractf128_si256(v, 1));
+  _mm_storel_epi64(reinterpret_cast<__m128i*>(row), _mm_packus_epi16(pairs, pairs));
+#else
+  const __m128i v = reinterpret_cast<__m128i>(q);
+  const __m128i pairs = _mm_packs_epi32(v, v);
+  const int32_t bytes = _mm_cvtsi128_si32(_mm_packus_epi16(pairs, pairs));
+  std::memcpy(row, &bytes, sizeof bytes);
+#endif
+}
+
 NativeVec abs_of(NativeVec v) {
   return reinterpret_cast<NativeVec>(reinterpret_cast<NativeInt>(v) & std::numeric_limits<int32_t>::max());
 }
 
-// One column of `in` floats into 7-bit codes (swarm/dense.h). A column with a NaN or an infinity gets the
-// scale NaN (and zero codes), so its outputs are NaN as the fp32 kernel's would be.
-void quantize_column(const float* x, int in, uint8_t* row, float* scale) {
-  NativeVec largest{}, poison{};  // poison: x * 0 summed, NaN once any x is NaN or infinite
-  int k = 0;
-  for (; k + kNativeLanes <= in; k += kNativeLanes) {
-    const NativeVec v = load<NativeVec>(x + k);
+// The largest |x| of a column and a poison sum (x * 0 summed: NaN once any x is NaN or infinite), lane
+// by lane; max and sum are exact here, so lanes and tail may be combined in any order.
+struct Extent {
+  NativeVec largest{}, poison{};
+  void add(NativeVec v) {
     const NativeVec a = abs_of(v);
     largest = a > largest ? a : largest;
     poison += v * 0.0f;
   }
-  float m = 0.0f, bad = 0.0f;
-  for (int l = 0; l < kNativeLanes; ++l) m = std::max(m, largest[l]), bad += poison[l];
-  for (int t = k; t < in; ++t) m = std::max(m, std::fabs(x[t])), bad += x[t] * 0.0f;
-  if (bad != 0.0f || m < kSmallestScaled) {
-    *scale = bad != 0.0f ? std::numeric_limits<float>::quiet_NaN() : 0.0f;
+  float max() const {
+    float m = 0.0f;
+    for (int l = 0; l < kNativeLanes; ++l) m = std::max(m, largest[l]);
+    return m;
+  }
+  bool finite() const {
+    float bad = 0.0f;
+    for (int l = 0; l < kNativeLanes; ++l) bad += poison[l];
+    return bad == 0.0f;
+  }
+};
+
+// One column of `in` floats into 7-bit codes (swarm/dense.h), given its largest |x|, m. A column with a
+// NaN or an infinity gets the scale NaN (and zero codes), so its outputs are NaN as the fp32 kernel's.
+void encode_column(const float* x, int in, float m, bool finite, uint8_t* row, float* scale) {
+  if (!finite || m < kSmallestScaled) {
+    *scale = finite ? 0.0f : std::numeric_limits<float>::quiet_NaN();
     std::memset(row, kInt8ZeroPoint, in);
     return;
   }
   *scale = m / kCodeLevels;
   const float inv = kCodeLevels / m;
-  for (; k + kNativeLanes <= in; k += kNativeLanes) {
-    const NativeInt q = round_to_int(load<NativeVec>(x + k) * inv) + kInt8ZeroPoint;
-    const NativeBytes b = __builtin_convertvector(q, NativeBytes);
-    std::memcpy(row + k, &b, sizeof b);
-  }
+  int k = 0;
+  for (; k + kNativeLanes <= in; k += kNativeLanes)
+    store_codes(row + k, round_to_int(load<NativeVec>(x + k) * inv) + kInt8ZeroPoint);
   for (; k < in; ++k) row[k] = static_cast<uint8_t>(round_to_int(x[k] * inv) + kInt8ZeroPoint);
 }
 
+void quantize_column(const float* x, int in, uint8_t* row, float* scale) {
+  Extent e;
+  int k = 0;
+  for (; k + kNativeLanes <= in; k += kNativeLanes) e.add(load<NativeVec>(x + k));
+  float m = e.max();
+  bool finite = e.finite();
+  for (; k < in; ++k) m = std::max(m, std::fabs(x[k])), finite = finite && std::isfinite(x[k]);
+  encode_column(x, in, m, finite, row, scale);
+}
+
 // Columns [0, C) of a tile: y = act(float(sum - row_offset) * (row_scale * x_scale) + bias) over the
-// layer's panels_for(out) * kPanel rows (zero past `out`), then quantised for the next layer or stored.
+// layer's panels_for(out) * kPanel rows (zero past `out`, so they leave the largest |y| as it is), then
+// quantised for the next layer or stored.
 void finish(const PackedLayer& layer, Activation activation, const int32_t* sums, int stride, const float* x_scales,
             int columns, uint8_t* y_rows, int y_stride, float* y_scales, float* const* y, float* values) {
   const int rows = panels_for(layer.out) * kPanel;
   for (int c = 0; c < columns; ++c) {
     const NativeVec sx = broadcast(x_scales[c]);
     float* out = y_rows ? values : y[c];
+    Extent e;
     for (int o = 0; o < rows; o += kNativeLanes) {
       NativeInt s, offset;
       std::memcpy(&s, sums + static_cast<size_t>(c) * stride + o, sizeof s);
       std::memcpy(&offset, layer.row_offset.data() + o, sizeof offset);
       const NativeVec v = __builtin_convertvector(s - offset, NativeVec);
       const NativeVec scale = load<NativeVec>(layer.row_scale.data() + o) * sx;
-      store(out + o, activate(mul_add(v, scale, load<NativeVec>(layer.bias.data() + o)), activation));
+      const NativeVec r = activate(mul_add(v, scale, load<NativeVec>(layer.bias.data() + o)), activation);
+      store(out + o, r);
+      if (y_rows) e.add(r);
     }
-    if (y_rows) quantize_column(values, layer.out, y_rows + static_cast<size_t>(c) * y_stride, y_scales + c);
+    if (y_rows)
+      encode_column(values, layer.out, e.max(), e.finite(), y_rows + static_cast<size_t>(c) * y_stride, y_scales + c);
   }
 }
 
@@ -315,14 +373,18 @@ void dense_forward_int8(DenseKernel kernel, const PackedLayer& layer, Activation
                         float* const* y, Int8Buffers buffers) {
   const ProductFn product = product_for(kernel);
   const int stride = panels_for(layer.out) * kPanel, computed = int8_panels(layer.out) * kInt8Panel;
-  for (int j0 = 0; j0 < n; j0 += kInt8TileColumns) {
-    const int columns = std::min(kInt8TileColumns, n - j0);
+  // The fewest tiles, the columns shared out evenly (25: 7 + 6 + 6 + 6, not 8 + 8 + 8 + 1): a narrow tile
+  // runs its broadcast and weight loads for fewer products.
+  const int tiles = (n + kTileColumns - 1) / kTileColumns;
+  for (int t = 0, j0 = 0; t < tiles; ++t) {
+    const int columns = (n - j0) / (tiles - t);
     product(layer, x + static_cast<size_t>(j0) * x_stride, x_stride, columns, buffers.sums, stride);
     for (int c = 0; c < columns; ++c)  // rows past the int8 panels (to whole kPanel panels) sum to zero
       std::fill(buffers.sums + static_cast<size_t>(c) * stride + computed, buffers.sums + (c + 1) * stride, 0);
     finish(layer, activation, buffers.sums, stride, x_scales + j0, columns,
            y_rows ? y_rows + static_cast<size_t>(j0) * y_stride : nullptr, y_stride, y_scales ? y_scales + j0 : nullptr,
            y ? y + j0 : nullptr, buffers.values);
+    j0 += columns;
   }
 }
 
