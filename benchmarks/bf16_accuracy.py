@@ -38,8 +38,9 @@ def recorded_observations(sim: Simulator, name: str, params, episodes: int, ever
     return np.concatenate(columns).T.astype(np.float32)
 
 
-def main() -> None:
-    parser = Parser(description=__doc__.splitlines()[0])
+def compare(precision: str, description: str) -> None:
+    """The script for one precision against fp32 (bf16 here, int8 in int8_accuracy.py)."""
+    parser = Parser(description=description)
     parser.add_argument("--mission", default="missions/base_attack.xml")
     parser.add_argument("--episodes", type=int, default=3)
     parser.add_argument("--every", type=int, default=10)
@@ -48,27 +49,31 @@ def main() -> None:
     args = parser.parse_args()
     spec = load_mission(args.mission)
     sims = {p: Simulator(load_mission(args.mission, [f"policies.{i}.precision={p}" for i in range(len(spec.policies))]))
-            for p in ("fp32", "bf16")}
+            for p in ("fp32", precision)}
     (name, info), = list(sims["fp32"].policies.items())[:1]
     params = (policy_files.load(args.policy).params if args.policy else sims["fp32"].initial_params(name))
     params = np.asarray(params, dtype=np.float32)
-    kernel = next(p["kernel"] for p in sims["bf16"].model.policies if p["name"] == name)
+    kernel = next(p["kernel"] for p in sims[precision].model.policies if p["name"] == name)
     x = recorded_observations(sims["fp32"], name, params, args.episodes, args.every)
     out = {p: s.model.policy_forward(name, params, x) for p, s in sims.items()}
-    diff = np.abs(out["bf16"] - out["fp32"])
+    diff = np.abs(out[precision] - out["fp32"])
     print(f"{args.mission}: policy '{name}' ({'file ' + args.policy if args.policy else 'initial parameters'}), "
-          f"bf16 kernel {kernel}")
+          f"{precision} kernel {kernel}")
     print(f"  {x.shape[1]} recorded observation columns ({args.episodes} episodes, every {args.every} steps)")
-    print(f"  |bf16 - fp32| of the outputs: max {diff.max():.4f}, 99.9th percentile {np.quantile(diff, 0.999):.4f}, "
-          f"median {np.median(diff):.5f} (outputs in [-1, 1])")
+    print(f"  |{precision} - fp32| of the outputs: max {diff.max():.4f}, 99.9th percentile "
+          f"{np.quantile(diff, 0.999):.4f}, median {np.median(diff):.5f} (outputs in [-1, 1])")
     seeds = list(range(1000, 1000 + args.test_episodes))
     team = info.teams[0]
     scores = {p: np.array([r.teams[team].score for r in s.rollout([{name: params}] * len(seeds), seeds)])
               for p, s in sims.items()}
-    d = scores["bf16"] - scores["fp32"]
+    d = scores[precision] - scores["fp32"]
     print(f"  test scores ({team}, {len(seeds)} episodes): median fp32 {np.median(scores['fp32']):.4f}, "
-          f"bf16 {np.median(scores['bf16']):.4f}; per-episode |difference| max {np.abs(d).max():.4f}, "
+          f"{precision} {np.median(scores[precision]):.4f}; per-episode |difference| max {np.abs(d).max():.4f}, "
           f"mean {np.abs(d).mean():.4f}")
+
+
+def main() -> None:
+    compare("bf16", __doc__.splitlines()[0])
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """One base_attack episode against one core's fp32 FMA peak, measured in the same run (issue #30): the
 peak, each stage's CPU seconds and share, the policy stage's fraction of the peak, the episode against the
-FMA floor of its policy arithmetic, lockstep rollouts of B episodes against B = 1, and the bf16 row.
+FMA floor of its policy arithmetic, lockstep rollouts of B episodes against B = 1, and the bf16 and int8 rows.
 
     .venv/bin/python benchmarks/episode.py [--mission missions/base_attack.xml] [-O key.path=value ...]
         [--windows 5] [--core N] [--save FILE.json] [--baseline FILE.json] [--scaling] [--json]
@@ -16,7 +16,10 @@ thread's CPU time, and each is the best of --windows windows with the spread (wo
     clocks are the thread's CPU time too (engine/cpu_clock.h);
   - bare forward: _core._testing.time_policy_forward over as many columns as the episode's mean live
     agents, and over the 50 of a full team;
-  - rollouts: the same 16 seeds as 16 / B lockstep rollouts of B episodes (Simulator.rollout).
+  - rollouts: the same 16 seeds as 16 / B lockstep rollouts of B episodes (Simulator.rollout);
+  - bf16 and int8: the same episode with every policy block's precision set, its policy stage, and the
+    bare forward over the episode's mean live columns against fp32's; an int8 episode flies differently
+    (other commands), so its stages other than the policy do other work than fp32's.
 --save writes the figures as JSON; --baseline reads such a file (an earlier commit's run) and prints each
 stage against it. --scaling adds the cost per agent-step as teams grow to 2,000 agents (slow).
 """
@@ -42,6 +45,7 @@ OTHER_STAGES = ("sense", "control", "motion", "interactions")
 POLICY_FRACTION_TARGET = 0.85
 OTHER_STAGE_TARGET = 0.5
 FLOOR_RATIO_TARGET = 1.6
+INT8_EPISODE_TARGET = 1.7  # issue #30 §3: int8 episodes/s over fp32's
 
 
 def _simulator(mission: str, overrides: list[str], precision: str = "fp32") -> Simulator:
@@ -107,15 +111,18 @@ def batch_figures(sim: Simulator, windows: int) -> dict:
     return out
 
 
-def precision_figures(mission: str, overrides: list[str], windows: int, precision: str) -> dict:
+def precision_figures(mission: str, overrides: list[str], windows: int, precision: str, columns: int) -> dict:
     sim = _simulator(mission, overrides, precision)
     name = next(iter(sim.policies))
     kernel = next(q for q in sim.model.policies if q["name"] == name)["kernel"]
-    member = {name: np.asarray(sim.initial_params(name), dtype=np.float32)}
+    params = np.asarray(sim.initial_params(name), dtype=np.float32)
+    member = {name: params}
+    steps = sim.run(policies=member, record=True).replay["alive"].shape[0] - 1
     episode, _ = cpu_windows(windows, lambda: sim.run(policies=member))
     _, profiled = cpu_windows(windows, lambda: sim.run(policies=member, profile=True))
-    return {"kernel": kernel, "episode_s": _spread(episode),
-            "policy_s": min(r.stage_seconds["policy"] for r in profiled)}
+    stages = {stage: min(r.stage_seconds[stage] for r in profiled) for stage in profiled[0].stage_seconds}
+    return {"kernel": kernel, "episode_s": _spread(episode), "steps": steps, "policy_s": stages["policy"],
+            "stages_s": stages, "forward": forward_gflops(sim, name, params, columns, steps, windows)}
 
 
 def scaling_figures(mission: str, overrides: list[str], windows: int) -> dict:
@@ -169,10 +176,16 @@ def print_figures(r: dict, baseline: dict | None) -> None:
     for batch, f in b.items():
         print(f"    B = {batch:>2}: {f['episodes_per_s']:6.2f} (worst window {f['episodes_per_s_worst']:.2f})  "
               f"{f['over_b1']:.2f}x B = 1")
-    fp32_episode = e["episode_s"]["best"]
+    fp32_episode, fp32_policy = e["episode_s"]["best"], e["stages_s"]["policy"]["best"]
+    fp32_forward = e["forward"][0]
     for precision, f in r["precisions"].items():
-        print(f"  {precision} ({f['kernel']} kernel): episode {f['episode_s']['best'] * 1e3:.1f} ms, policy stage "
-              f"{f['policy_s'] * 1e3:.1f} ms, {fp32_episode / f['episode_s']['best']:.2f}x fp32 episodes/s")
+        other = sum(s for stage, s in f["stages_s"].items() if stage != "policy")
+        print(f"  {precision} ({f['kernel']} kernel): episode {f['episode_s']['best'] * 1e3:.1f} ms "
+              f"({f['steps']} steps), policy stage {f['policy_s'] * 1e3:.1f} ms ({fp32_policy / f['policy_s']:.2f}x "
+              f"fp32's), other stages {other * 1e3:.1f} ms; {fp32_episode / f['episode_s']['best']:.2f}x fp32 "
+              f"episodes/s")
+        print(f"    bare forward, {f['forward']['columns']} columns: {f['forward']['gflops'] / fp32_forward['gflops']:.2f}x "
+              f"as fast as fp32's (network multiply-adds per CPU second: {f['forward']['gflops']:.1f} GFLOP/s)")
     if "scaling" in r:
         print("  CPU cost per agent-step without the MLP (20 s episodes, paper density):")
         for n, f in r["scaling"].items():
@@ -190,6 +203,20 @@ def print_figures(r: dict, baseline: dict | None) -> None:
         print(f"  {' + '.join(OTHER_STAGES)}: {now * 1e3:.1f} ms against {then * 1e3:.1f} ms, {now / then:.2f}x")
     worst = min(f["over_b1"] for f in b.values())
     print(f"  batched rollouts: the slowest B is {worst:.2f}x B = 1 (target >= 1.00x)")
+    if "int8" in r["precisions"]:
+        f = r["precisions"]["int8"]
+        profiled = sum(s["best"] for s in e["stages_s"].values())
+        other = profiled - fp32_policy
+        print(f"  int8: {fp32_episode / f['episode_s']['best']:.2f}x fp32 episodes/s (target >= "
+              f"{INT8_EPISODE_TARGET}x), its policy stage {fp32_policy / f['policy_s']:.2f}x as fast as fp32's")
+        # Amdahl: with fp32's other stages unchanged, the policy stage the target needs.
+        room = profiled / INT8_EPISODE_TARGET - other
+        if room > 0:
+            print(f"    with fp32's other stages ({other * 1e3:.1f} ms, {other / profiled:.0%} of its profiled "
+                  f"episode) that needs a policy stage {fp32_policy / room:.1f}x as fast as fp32's")
+        else:
+            print(f"    out of reach: fp32's other stages alone ({other * 1e3:.1f} ms) exceed 1/{INT8_EPISODE_TARGET} "
+                  f"of its profiled episode ({profiled * 1e3:.1f} ms)")
 
 
 def main() -> None:
@@ -219,7 +246,10 @@ def main() -> None:
     r = {"core": core, "windows": args.windows, "peak_gflops": _spread(peak),
          "episode": episode_figures(sim, args.windows, peak.best),
          "batches": batch_figures(sim, args.windows),
-         "precisions": {p: precision_figures(args.mission, args.override, args.windows, p) for p in ("bf16",)}}
+         "precisions": {}}
+    columns = r["episode"]["forward"][0]["columns"]
+    for p in ("bf16", "int8"):
+        r["precisions"][p] = precision_figures(args.mission, args.override, args.windows, p, columns)
     if args.scaling:
         r["scaling"] = scaling_figures(args.mission, args.override, args.windows)
     if args.save:

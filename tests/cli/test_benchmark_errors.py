@@ -8,7 +8,8 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
 BENCHMARKS = ROOT / "benchmarks"
-MISSION_SCRIPTS = ("episode", "evolve", "gains", "ray_vs_local", "roofline", "shipped_policy", "bf16_accuracy")
+MISSION_SCRIPTS = ("episode", "evolve", "gains", "ray_vs_local", "roofline", "shipped_policy", "bf16_accuracy",
+                   "int8_accuracy")
 
 
 def bench(script, *args, cwd):
