@@ -27,6 +27,7 @@ stage against it. --scaling adds the cost per agent-step as teams grow to 2,000 
 from __future__ import annotations
 
 import json
+import time
 
 import numpy as np
 
@@ -111,18 +112,41 @@ def batch_figures(sim: Simulator, windows: int) -> dict:
     return out
 
 
-def precision_figures(mission: str, overrides: list[str], windows: int, precision: str, columns: int) -> dict:
+def paired_windows(windows: int, first, second) -> tuple[Spread, Spread]:
+    """`first` then `second`, `windows` times over: each one's CPU seconds as a Spread. Alternating puts both
+    under the same load, so their ratio holds on a shared machine better than two runs one after the other."""
+    times: tuple[list, list] = ([], [])
+    for _ in range(windows):
+        for body, seconds in zip((first, second), times):
+            start = time.thread_time()
+            body()
+            seconds.append(time.thread_time() - start)
+    return tuple(Spread(min(t), max(t)) for t in times)
+
+
+def precision_figures(fp32: Simulator, mission: str, overrides: list[str], windows: int, precision: str,
+                      columns: int) -> dict:
+    """One precision's episode, policy stage and bare forward, each timed alternately with fp32's."""
     sim = _simulator(mission, overrides, precision)
     name = next(iter(sim.policies))
     kernel = next(q for q in sim.model.policies if q["name"] == name)["kernel"]
     params = np.asarray(sim.initial_params(name), dtype=np.float32)
     member = {name: params}
     steps = sim.run(policies=member, record=True).replay["alive"].shape[0] - 1
-    episode, _ = cpu_windows(windows, lambda: sim.run(policies=member))
-    _, profiled = cpu_windows(windows, lambda: sim.run(policies=member, profile=True))
-    stages = {stage: min(r.stage_seconds[stage] for r in profiled) for stage in profiled[0].stage_seconds}
-    return {"kernel": kernel, "episode_s": _spread(episode), "steps": steps, "policy_s": stages["policy"],
-            "stages_s": stages, "forward": forward_gflops(sim, name, params, columns, steps, windows)}
+    base, episode = paired_windows(windows, lambda: fp32.run(policies=member), lambda: sim.run(policies=member))
+    runs: dict = {"fp32": [], precision: []}
+    paired_windows(windows, lambda: runs["fp32"].append(fp32.run(policies=member, profile=True)),
+                   lambda: runs[precision].append(sim.run(policies=member, profile=True)))
+    stages = {p: {stage: min(r.stage_seconds[stage] for r in rs) for stage in rs[0].stage_seconds}
+              for p, rs in runs.items()}
+    flops = _flops_per_column(sim.policies[name].layers) * columns * steps
+    forward = [lambda s=s: _core._testing.time_policy_forward(s.model, name, params, columns, steps) for s in (fp32, sim)]
+    base_forward, own_forward = paired_windows(windows, *forward)
+    return {"kernel": kernel, "steps": steps, "episode_s": _spread(episode), "fp32_episode_s": _spread(base),
+            "policy_s": stages[precision]["policy"], "fp32_policy_s": stages["fp32"]["policy"],
+            "stages_s": stages[precision], "fp32_stages_s": stages["fp32"],
+            "forward": {"columns": columns, "gflops": flops / own_forward.best * 1e-9,
+                        "fp32_gflops": flops / base_forward.best * 1e-9}}
 
 
 def scaling_figures(mission: str, overrides: list[str], windows: int) -> dict:
@@ -176,16 +200,17 @@ def print_figures(r: dict, baseline: dict | None) -> None:
     for batch, f in b.items():
         print(f"    B = {batch:>2}: {f['episodes_per_s']:6.2f} (worst window {f['episodes_per_s_worst']:.2f})  "
               f"{f['over_b1']:.2f}x B = 1")
-    fp32_episode, fp32_policy = e["episode_s"]["best"], e["stages_s"]["policy"]["best"]
-    fp32_forward = e["forward"][0]
+    print("  other precisions, each timed alternately with fp32 (its figures in brackets):")
     for precision, f in r["precisions"].items():
         other = sum(s for stage, s in f["stages_s"].items() if stage != "policy")
-        print(f"  {precision} ({f['kernel']} kernel): episode {f['episode_s']['best'] * 1e3:.1f} ms "
-              f"({f['steps']} steps), policy stage {f['policy_s'] * 1e3:.1f} ms ({fp32_policy / f['policy_s']:.2f}x "
-              f"fp32's), other stages {other * 1e3:.1f} ms; {fp32_episode / f['episode_s']['best']:.2f}x fp32 "
-              f"episodes/s")
-        print(f"    bare forward, {f['forward']['columns']} columns: {f['forward']['gflops'] / fp32_forward['gflops']:.2f}x "
-              f"as fast as fp32's (network multiply-adds per CPU second: {f['forward']['gflops']:.1f} GFLOP/s)")
+        fp32_other = sum(s for stage, s in f["fp32_stages_s"].items() if stage != "policy")
+        fw = f["forward"]
+        print(f"  {precision} ({f['kernel']} kernel, {f['steps']} steps): episode {f['episode_s']['best'] * 1e3:.1f} ms "
+              f"({f['fp32_episode_s']['best'] * 1e3:.1f}), {f['fp32_episode_s']['best'] / f['episode_s']['best']:.2f}x "
+              f"fp32 episodes/s; policy stage {f['policy_s'] * 1e3:.1f} ms ({f['fp32_policy_s'] * 1e3:.1f}), "
+              f"{f['fp32_policy_s'] / f['policy_s']:.2f}x; other stages {other * 1e3:.1f} ms ({fp32_other * 1e3:.1f})")
+        print(f"    bare forward, {fw['columns']} columns: {fw['gflops']:.1f} GFLOP/s of network multiply-adds "
+              f"({fw['fp32_gflops']:.1f}), {fw['gflops'] / fw['fp32_gflops']:.2f}x")
     if "scaling" in r:
         print("  CPU cost per agent-step without the MLP (20 s episodes, paper density):")
         for n, f in r["scaling"].items():
@@ -205,9 +230,10 @@ def print_figures(r: dict, baseline: dict | None) -> None:
     print(f"  batched rollouts: the slowest B is {worst:.2f}x B = 1 (target >= 1.00x)")
     if "int8" in r["precisions"]:
         f = r["precisions"]["int8"]
-        profiled = sum(s["best"] for s in e["stages_s"].values())
+        fp32_policy = f["fp32_policy_s"]
+        profiled = sum(f["fp32_stages_s"].values())
         other = profiled - fp32_policy
-        print(f"  int8: {fp32_episode / f['episode_s']['best']:.2f}x fp32 episodes/s (target >= "
+        print(f"  int8: {f['fp32_episode_s']['best'] / f['episode_s']['best']:.2f}x fp32 episodes/s (target >= "
               f"{INT8_EPISODE_TARGET}x), its policy stage {fp32_policy / f['policy_s']:.2f}x as fast as fp32's")
         # Amdahl: with fp32's other stages unchanged, the policy stage the target needs.
         room = profiled / INT8_EPISODE_TARGET - other
@@ -249,7 +275,7 @@ def main() -> None:
          "precisions": {}}
     columns = r["episode"]["forward"][0]["columns"]
     for p in ("bf16", "int8"):
-        r["precisions"][p] = precision_figures(args.mission, args.override, args.windows, p, columns)
+        r["precisions"][p] = precision_figures(sim, args.mission, args.override, args.windows, p, columns)
     if args.scaling:
         r["scaling"] = scaling_figures(args.mission, args.override, args.windows)
     if args.save:

@@ -37,8 +37,9 @@ class Model:
     @property
     def policies(self) -> list[dict[str, Any]]:
         """Per network: {name, layers, activation, n_params (of one copy), copies (1, or one per agent that
-        runs it: the parameters are the copies' vectors end to end), precision (asked), kernel (run on this
-        machine: fp32, avx512_bf16 or amx_bf16), teams, n_agents}."""
+        runs it: the parameters are the copies' vectors end to end), precision (as run), kernel (run on this
+        machine: fp32, avx512_bf16, amx_bf16, int8_scalar, int8_avx2, int8_avx_vnni or int8_avx512_vnni),
+        teams, n_agents}."""
     @property
     def n_agent(self) -> int: ...
     @property
@@ -125,3 +126,9 @@ class _testing:
         """{run, teams, groups, policies}: the tabled values the engine fills from an engine_config() dict."""
     @staticmethod
     def dense_tanh(x: npt.NDArray[np.float32]) -> npt.NDArray[np.float32]: ...
+    @staticmethod
+    def int8_kernels() -> list[str]:
+        """The int8 kernels this CPU runs, int8_scalar first; an int8 policy gets the last unless one is forced."""
+    @staticmethod
+    def set_int8_kernel(kernel: str) -> None:
+        """Forces the int8 kernel of models compiled afterwards ('auto': the detected one)."""
