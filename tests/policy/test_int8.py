@@ -4,16 +4,19 @@ this CPU runs (forced one by one) and at every batch width, within a stated boun
 precisions, and pickled models and episodes."""
 
 import pickle
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from swarm_evolve import MissionError, _core, policy
+from swarm_evolve.layout import mission_layout
 from swarm_evolve.sim import Simulator
 from tests.conftest import MISSIONS
 from tests.policy.conftest import NEURAL_SMALL, mission_tree, numpy_mlp, observe
 
 SMALL = MISSIONS / "base_attack_small.yaml"
+TUNED = Path(__file__).parents[1] / "layout" / "missions" / "tuned.yaml"  # a 102-8-3 network and two gains
 KERNELS = _core._testing.int8_kernels()  # int8_scalar first, then what CPUID offers (int8_avx2, ...)
 ODD_LAYERS = [102, 33, 17, 3]  # inputs not whole quads of 4, outputs not whole panels of 8 or 16
 
@@ -248,3 +251,20 @@ def test_a_pickled_model_and_episode_keep_int8():
         np.testing.assert_array_equal(original.policy_out, copy.policy_out)
         np.testing.assert_array_equal(original.pos, copy.pos)
     assert original.score() == copy.score()
+
+
+def test_per_agent_copies_each_run_their_own_int8_network(tmp_path):
+    path = tmp_path / "per_agent.yaml"
+    path.write_text(TUNED.read_text().replace("copies: per_group", "copies: per_agent"))
+    layout = mission_layout(Simulator(path, ["policies.0.precision=int8"]))
+    sim = Simulator(layout.mission)
+    assert [(p["precision"], p["kernel"], p["copies"]) for p in sim.model.policies] == [("int8", KERNELS[-1], 4)]
+    copies = np.random.default_rng(8).normal(0.0, 0.5, (4, 851)).astype(np.float32)
+    episode = sim.episode(seed=2, policies={"attack": copies.reshape(-1)})
+    shared = Simulator(TUNED, ["policies.0.precision=int8"])  # the copies' shape, to forward each alone
+    for _ in range(3):
+        obs = np.array(episode.observe())
+        for row in range(4):  # blue's agents, rows 0-3: copy k is the k-th agent running the network
+            alone = shared.model.policy_forward("attack", copies[row], obs[row][:, None])
+            assert np.array_equal(episode.policy_out[row], alone[:, 0])
+        episode.advance()
