@@ -110,10 +110,13 @@ void product_scalar(const PackedLayer& layer, const uint8_t* x, int x_stride, in
     for (int p = 0; p < panels; ++p) {
       const int8_t* w = layer.weights_i8.data() + static_cast<size_t>(p) * quads * kPanelBytes;
       int32_t sum[kInt8Panel] = {};
-      for (int q = 0; q < quads; ++q)
-        for (int r = 0; r < kInt8Panel; ++r)
-          for (int i = 0; i < kQuad; ++i)
-            sum[r] += static_cast<int32_t>(xc[q * kQuad + i]) * w[(q * kInt8Panel + r) * kQuad + i];
+      for (int q = 0; q < quads; ++q) {
+        const uint8_t* xq = xc + q * kQuad;
+        const int8_t* wq = w + q * kPanelBytes;
+        for (int r = 0; r < kInt8Panel; ++r)  // one row's quad: a dot product GCC can vectorize across rows
+          sum[r] += xq[0] * wq[r * kQuad] + xq[1] * wq[r * kQuad + 1] + xq[2] * wq[r * kQuad + 2] +
+                    xq[3] * wq[r * kQuad + 3];
+      }
       std::memcpy(sums + static_cast<size_t>(c) * stride + p * kInt8Panel, sum, sizeof sum);
     }
   }
