@@ -89,6 +89,12 @@ def test_bad_precisions_are_refused_with_one_line_naming_the_key(value, write_tr
     assert "fp32, bf16, int8" in message
 
 
+def test_a_layer_too_wide_for_int32_sums_is_refused():
+    with pytest.raises(MissionError, match="precision int8 and a layer of 140000 inputs: at most 133000"):
+        int8_sim(overrides=["policies.0.layers=[102,140000,3]"])
+    int8_sim(overrides=["policies.0.layers=[102,1000,3]"])  # 127 * 127 * 1000 is far inside int32
+
+
 def test_int8_matches_a_numpy_model_of_its_quantisation():
     sim = int8_sim()
     rng = np.random.default_rng(0)
