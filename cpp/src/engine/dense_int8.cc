@@ -51,15 +51,7 @@ constexpr float kWeightLevels = 127.0f;               // weights in [-127, 127]
 constexpr float kCodeLevels = 63.0f;                  // activations in [-63, 63] before the zero point
 // Below this a column's largest input is taken as zero: 63 / m would overflow float (m < 3.7e-37).
 constexpr float kSmallestScaled = 0x1p-100f;
-#ifndef SWARM_INT8_TILE_PANELS
-#define SWARM_INT8_TILE_PANELS 1
-#endif
-constexpr int kInt8TilePanels = SWARM_INT8_TILE_PANELS;
-#ifndef SWARM_INT8_TILE_COLUMNS
-#define SWARM_INT8_TILE_COLUMNS 8
-#endif
-constexpr int kTileColumns = SWARM_INT8_TILE_COLUMNS;
-static_assert(kTileColumns <= kInt8TileColumns, "a tile's sums fit Int8Buffers::sums");
+static_assert(kInt8TileColumns == 8, "the kernels' tiles are one panel by up to 8 columns");
 
 // ---- CPU detection --------------------------------------------------------------------------------
 
@@ -133,34 +125,30 @@ SWARM_TARGET_AVX512_VNNI inline __m256i step_avx512_vnni(__m256i acc, __m256i x,
   return _mm256_dpbusd_epi32(acc, x, w);
 }
 
-// A tile of P panels by C columns in registers (on AVX2, 8 accumulators + 2 weight vectors + the
-// broadcast + the ones + temporaries of 16 ymm): per quad, each column's four codes are broadcast to
-// every lane and multiplied with each panel's 8 rows x 4 weights. One body for the three instruction
-// sets, each compiled with its own target so that none leaks into another's code.
+// A tile of one panel by C <= 8 columns in registers: 8 accumulators, the panel's weights for one quad,
+// the broadcast and the ones of VPMADDWD, within 16 ymm. Per quad, each column's four codes are broadcast
+// to every lane and multiplied with the panel's 8 rows x 4 weights. Measured on Zen 3 (AVX2, 25 columns of
+// the paper's network, best of 7 windows): this tile 31 us a forward; one panel by 4 columns 34 us; two
+// panels by 4 columns 39 us (GCC spills two accumulators there); one VPMADDUBSW a cycle bounds them all.
+// One body for the three instruction sets, each compiled with its own target so that none leaks into
+// another's code.
 #define SWARM_INT8_TILE(NAME, TARGET, STEP)                                                                    \
-  template <int P, int C>                                                                                     \
-  TARGET void NAME(const PackedLayer& layer, int p0, const uint8_t* x, int x_stride, int32_t* sums, int stride) { \
+  template <int C>                                                                                            \
+  TARGET void NAME(const PackedLayer& layer, int p, const uint8_t* x, int x_stride, int32_t* sums, int stride) { \
     const int quads = layer.k_quad / kQuad;                                                                   \
-    const int8_t* w = layer.weights_i8.data() + static_cast<size_t>(p0) * quads * kPanelBytes;               \
-    __m256i acc[P][C];                                                                                        \
-    for (int p = 0; p < P; ++p)                                                                               \
-      for (int c = 0; c < C; ++c) acc[p][c] = _mm256_setzero_si256();                                         \
+    const int8_t* w = layer.weights_i8.data() + static_cast<size_t>(p) * quads * kPanelBytes;                \
+    __m256i acc[C];                                                                                           \
+    for (int c = 0; c < C; ++c) acc[c] = _mm256_setzero_si256();                                             \
     for (int q = 0; q < quads; ++q) {                                                                         \
-      __m256i wq[P];                                                                                          \
-      for (int p = 0; p < P; ++p)                                                                             \
-        wq[p] = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(                                          \
-            w + (static_cast<size_t>(p) * quads + q) * kPanelBytes));                                         \
+      const __m256i wq = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(w + q * kPanelBytes));          \
       for (int c = 0; c < C; ++c) {                                                                           \
         int32_t quad;                                                                                         \
         std::memcpy(&quad, x + static_cast<size_t>(c) * x_stride + q * kQuad, sizeof quad);                   \
-        const __m256i xq = _mm256_set1_epi32(quad);                                                           \
-        for (int p = 0; p < P; ++p) acc[p][c] = STEP(acc[p][c], xq, wq[p]);                                   \
+        acc[c] = STEP(acc[c], _mm256_set1_epi32(quad), wq);                                                   \
       }                                                                                                       \
     }                                                                                                         \
-    for (int p = 0; p < P; ++p)                                                                               \
-      for (int c = 0; c < C; ++c)                                                                             \
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(sums + static_cast<size_t>(c) * stride + (p0 + p) * kInt8Panel), \
-                            acc[p][c]);                                                                       \
+    for (int c = 0; c < C; ++c)                                                                               \
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(sums + static_cast<size_t>(c) * stride + p * kInt8Panel), acc[c]); \
   }
 
 SWARM_INT8_TILE(tile_avx2, SWARM_TARGET_AVX2, step_avx2)
@@ -169,32 +157,18 @@ SWARM_INT8_TILE(tile_avx512_vnni, SWARM_TARGET_AVX512_VNNI, step_avx512_vnni)
 #undef SWARM_INT8_TILE
 
 using TileFn = void (*)(const PackedLayer&, int, const uint8_t*, int, int32_t*, int);
-using TileTable = std::array<std::array<TileFn, kTileColumns>, kInt8TilePanels>;
+using TileTable = std::array<TileFn, kInt8TileColumns>;  // [C - 1]: the tile of C columns
 
-// kTiles[P - 1][C - 1]: the tile of P panels by C columns.
-#define SWARM_INT8_TABLE(NAME)                                                                               \
-  template <int P, int... C>                                                                                  \
-  constexpr std::array<TileFn, kTileColumns> NAME##_row(std::integer_sequence<int, C...>) {               \
-    return {&NAME<P, C + 1>...};                                                                              \
-  }                                                                                                           \
-  template <int... P>                                                                                         \
-  constexpr TileTable NAME##_table(std::integer_sequence<int, P...>) {                                        \
-    return {NAME##_row<P + 1>(std::make_integer_sequence<int, kTileColumns>{})...};                           \
-  }
-SWARM_INT8_TABLE(tile_avx2)
-SWARM_INT8_TABLE(tile_avx_vnni)
-SWARM_INT8_TABLE(tile_avx512_vnni)
+#define SWARM_INT8_TABLE(NAME) \
+  TileTable { &NAME<1>, &NAME<2>, &NAME<3>, &NAME<4>, &NAME<5>, &NAME<6>, &NAME<7>, &NAME<8> }
+constexpr TileTable kAvx2Tiles = SWARM_INT8_TABLE(tile_avx2);
+constexpr TileTable kAvxVnniTiles = SWARM_INT8_TABLE(tile_avx_vnni);
+constexpr TileTable kAvx512VnniTiles = SWARM_INT8_TABLE(tile_avx512_vnni);
 #undef SWARM_INT8_TABLE
-constexpr auto kPanelRange = std::make_integer_sequence<int, kInt8TilePanels>{};
-constexpr TileTable kAvx2Tiles = tile_avx2_table(kPanelRange);
-constexpr TileTable kAvxVnniTiles = tile_avx_vnni_table(kPanelRange);
-constexpr TileTable kAvx512VnniTiles = tile_avx512_vnni_table(kPanelRange);
 
 template <const TileTable& kTiles>
 void product_vector(const PackedLayer& layer, const uint8_t* x, int x_stride, int columns, int32_t* sums, int stride) {
-  const int panels = int8_panels(layer.out);
-  for (int p0 = 0; p0 < panels; p0 += kInt8TilePanels)
-    kTiles[std::min(kInt8TilePanels, panels - p0) - 1][columns - 1](layer, p0, x, x_stride, sums, stride);
+  for (int p = 0; p < int8_panels(layer.out); ++p) kTiles[columns - 1](layer, p, x, x_stride, sums, stride);
 }
 
 ProductFn product_for(DenseKernel kernel) {
@@ -378,7 +352,7 @@ void dense_forward_int8(DenseKernel kernel, const PackedLayer& layer, Activation
   const int stride = panels_for(layer.out) * kPanel, computed = int8_panels(layer.out) * kInt8Panel;
   // The fewest tiles, the columns shared out evenly (25: 7 + 6 + 6 + 6, not 8 + 8 + 8 + 1): a narrow tile
   // runs its broadcast and weight loads for fewer products.
-  const int tiles = (n + kTileColumns - 1) / kTileColumns;
+  const int tiles = (n + kInt8TileColumns - 1) / kInt8TileColumns;
   for (int t = 0, j0 = 0; t < tiles; ++t) {
     const int columns = (n - j0) / (tiles - t);
     product(layer, x + static_cast<size_t>(j0) * x_stride, x_stride, columns, buffers.sums, stride);
