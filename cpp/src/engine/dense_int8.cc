@@ -27,7 +27,6 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
-#include <utility>
 
 #include <cpuid.h>
 #include <immintrin.h>
@@ -350,7 +349,7 @@ void dense_forward_int8(DenseKernel kernel, const PackedLayer& layer, Activation
                         float* const* y, Int8Buffers buffers) {
   const ProductFn product = product_for(kernel);
   const int stride = panels_for(layer.out) * kPanel, computed = int8_panels(layer.out) * kInt8Panel;
-  // The fewest tiles, the columns shared out evenly (25: 7 + 6 + 6 + 6, not 8 + 8 + 8 + 1): a narrow tile
+  // The fewest tiles, the columns shared out evenly (25: 6 + 6 + 6 + 7, not 8 + 8 + 8 + 1): a narrow tile
   // runs its broadcast and weight loads for fewer products.
   const int tiles = (n + kInt8TileColumns - 1) / kInt8TileColumns;
   for (int t = 0, j0 = 0; t < tiles; ++t) {
