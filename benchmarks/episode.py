@@ -1,6 +1,6 @@
 """One base_attack episode against one core's fp32 FMA peak, measured in the same run (issue #30): the
 peak, each stage's CPU seconds and share, the policy stage's fraction of the peak, the episode against the
-FMA floor of its policy arithmetic, lockstep rollouts of B episodes against B = 1, and the bf16 row.
+FMA floor of its policy arithmetic, lockstep rollouts of B episodes against B = 1, and the bf16 and int8 rows.
 
     .venv/bin/python benchmarks/episode.py [--mission missions/base_attack.xml] [-O key.path=value ...]
         [--windows 5] [--core N] [--save FILE.json] [--baseline FILE.json] [--scaling] [--json]
@@ -17,7 +17,10 @@ thread's CPU time, and each is the best of --windows windows with the spread (wo
   - bare forward: _core._testing.time_policy_forward over as many columns as the episode's mean live
     agents, and over the 50 of a full team;
   - rollouts: the same 16 seeds as 16 / B lockstep rollouts of B episodes (Simulator.rollout), of one
-    member and of 16 distinct members (a training iteration's case).
+    member and of 16 distinct members (a training iteration's case);
+  - bf16 and int8: the same episode with every policy block's precision set, its policy stage, and the
+    bare forward over the episode's mean live columns against fp32's; an int8 episode flies differently
+    (other commands), so its stages other than the policy do other work than fp32's.
 --save writes the figures as JSON; --baseline reads such a file (an earlier commit's run) and prints each
 stage against it. --scaling adds the cost per agent-step as teams grow to 2,000 agents (slow).
 """
@@ -25,6 +28,7 @@ stage against it. --scaling adds the cost per agent-step as teams grow to 2,000 
 from __future__ import annotations
 
 import json
+import time
 
 import numpy as np
 
@@ -44,6 +48,7 @@ OTHER_STAGES = ("sense", "control", "motion", "interactions")
 POLICY_FRACTION_TARGET = 0.85
 OTHER_STAGE_TARGET = 0.5
 FLOOR_RATIO_TARGET = 1.6
+INT8_EPISODE_TARGET = 1.7  # issue #30 §3: int8 episodes/s over fp32's
 
 
 def _simulator(mission: str, overrides: list[str], precision: str = "fp32") -> Simulator:
@@ -112,15 +117,41 @@ def batch_figures(sim: Simulator, windows: int, distinct: bool) -> dict:
     return out
 
 
-def precision_figures(mission: str, overrides: list[str], windows: int, precision: str) -> dict:
+def paired_windows(windows: int, first, second) -> tuple[Spread, Spread]:
+    """`first` then `second`, `windows` times over: each one's CPU seconds as a Spread. Alternating puts both
+    under the same load, so their ratio holds on a shared machine better than two runs one after the other."""
+    times: tuple[list, list] = ([], [])
+    for _ in range(windows):
+        for body, seconds in zip((first, second), times):
+            start = time.thread_time()
+            body()
+            seconds.append(time.thread_time() - start)
+    return tuple(Spread(min(t), max(t)) for t in times)
+
+
+def precision_figures(fp32: Simulator, mission: str, overrides: list[str], windows: int, precision: str,
+                      columns: int) -> dict:
+    """One precision's episode, policy stage and bare forward, each timed alternately with fp32's."""
     sim = _simulator(mission, overrides, precision)
     name = next(iter(sim.policies))
     kernel = next(q for q in sim.model.policies if q["name"] == name)["kernel"]
-    member = {name: np.asarray(sim.initial_params(name), dtype=np.float32)}
-    episode, _ = cpu_windows(windows, lambda: sim.run(policies=member))
-    _, profiled = cpu_windows(windows, lambda: sim.run(policies=member, profile=True))
-    return {"kernel": kernel, "episode_s": _spread(episode),
-            "policy_s": min(r.stage_seconds["policy"] for r in profiled)}
+    params = np.asarray(sim.initial_params(name), dtype=np.float32)
+    member = {name: params}
+    steps = sim.run(policies=member, record=True).replay["alive"].shape[0] - 1
+    base, episode = paired_windows(windows, lambda: fp32.run(policies=member), lambda: sim.run(policies=member))
+    runs: dict = {"fp32": [], precision: []}
+    paired_windows(windows, lambda: runs["fp32"].append(fp32.run(policies=member, profile=True)),
+                   lambda: runs[precision].append(sim.run(policies=member, profile=True)))
+    stages = {p: {stage: min(r.stage_seconds[stage] for r in rs) for stage in rs[0].stage_seconds}
+              for p, rs in runs.items()}
+    flops = _flops_per_column(sim.policies[name].layers) * columns * steps
+    forward = [lambda s=s: _core._testing.time_policy_forward(s.model, name, params, columns, steps) for s in (fp32, sim)]
+    base_forward, own_forward = paired_windows(windows, *forward)
+    return {"kernel": kernel, "steps": steps, "episode_s": _spread(episode), "fp32_episode_s": _spread(base),
+            "policy_s": stages[precision]["policy"], "fp32_policy_s": stages["fp32"]["policy"],
+            "stages_s": stages[precision], "fp32_stages_s": stages["fp32"],
+            "forward": {"columns": columns, "gflops": flops / own_forward.best * 1e-9,
+                        "fp32_gflops": flops / base_forward.best * 1e-9}}
 
 
 def scaling_figures(mission: str, overrides: list[str], windows: int) -> dict:
@@ -174,10 +205,17 @@ def print_figures(r: dict, baseline: dict | None) -> None:
         for batch, f in b.items():
             print(f"    B = {batch:>2}: {f['episodes_per_s']:6.2f} (worst window {f['episodes_per_s_worst']:.2f})  "
                   f"{f['over_b1']:.2f}x B = 1")
-    fp32_episode = e["episode_s"]["best"]
+    print("  other precisions, each timed alternately with fp32 (its figures in brackets):")
     for precision, f in r["precisions"].items():
-        print(f"  {precision} ({f['kernel']} kernel): episode {f['episode_s']['best'] * 1e3:.1f} ms, policy stage "
-              f"{f['policy_s'] * 1e3:.1f} ms, {fp32_episode / f['episode_s']['best']:.2f}x fp32 episodes/s")
+        other = sum(s for stage, s in f["stages_s"].items() if stage != "policy")
+        fp32_other = sum(s for stage, s in f["fp32_stages_s"].items() if stage != "policy")
+        fw = f["forward"]
+        print(f"  {precision} ({f['kernel']} kernel, {f['steps']} steps): episode {f['episode_s']['best'] * 1e3:.1f} ms "
+              f"({f['fp32_episode_s']['best'] * 1e3:.1f}), {f['fp32_episode_s']['best'] / f['episode_s']['best']:.2f}x "
+              f"fp32 episodes/s; policy stage {f['policy_s'] * 1e3:.1f} ms ({f['fp32_policy_s'] * 1e3:.1f}), "
+              f"{f['fp32_policy_s'] / f['policy_s']:.2f}x; other stages {other * 1e3:.1f} ms ({fp32_other * 1e3:.1f})")
+        print(f"    bare forward, {fw['columns']} columns: {fw['gflops']:.1f} GFLOP/s of network multiply-adds "
+              f"({fw['fp32_gflops']:.1f}), {fw['gflops'] / fw['fp32_gflops']:.2f}x")
     if "scaling" in r:
         print("  CPU cost per agent-step without the MLP (20 s episodes, paper density):")
         for n, f in r["scaling"].items():
@@ -197,6 +235,21 @@ def print_figures(r: dict, baseline: dict | None) -> None:
         worst = min(f["over_b1"] for f in b.values())
         print(f"  batched rollouts of {kind}: the slowest B is {worst:.2f}x B = 1 (target >= 1.00x; the "
               f"evaluators run B = {ROLLOUT_BATCH})")
+    if "int8" in r["precisions"]:
+        f = r["precisions"]["int8"]
+        fp32_policy = f["fp32_policy_s"]
+        profiled = sum(f["fp32_stages_s"].values())
+        other = profiled - fp32_policy
+        print(f"  int8: {f['fp32_episode_s']['best'] / f['episode_s']['best']:.2f}x fp32 episodes/s (target >= "
+              f"{INT8_EPISODE_TARGET}x), its policy stage {fp32_policy / f['policy_s']:.2f}x as fast as fp32's")
+        # Amdahl: with fp32's other stages unchanged, the policy stage the target needs.
+        room = profiled / INT8_EPISODE_TARGET - other
+        if room > 0:
+            print(f"    with fp32's other stages ({other * 1e3:.1f} ms, {other / profiled:.0%} of its profiled "
+                  f"episode) that needs a policy stage {fp32_policy / room:.1f}x as fast as fp32's")
+        else:
+            print(f"    out of reach: fp32's other stages alone ({other * 1e3:.1f} ms) exceed 1/{INT8_EPISODE_TARGET} "
+                  f"of its profiled episode ({profiled * 1e3:.1f} ms)")
 
 
 def main() -> None:
@@ -227,7 +280,10 @@ def main() -> None:
          "episode": episode_figures(sim, args.windows, peak.best),
          "batches": {"one member": batch_figures(sim, args.windows, distinct=False),
                      "16 members": batch_figures(sim, args.windows, distinct=True)},
-         "precisions": {p: precision_figures(args.mission, args.override, args.windows, p) for p in ("bf16",)}}
+         "precisions": {}}
+    columns = r["episode"]["forward"][0]["columns"]
+    for p in ("bf16", "int8"):
+        r["precisions"][p] = precision_figures(sim, args.mission, args.override, args.windows, p, columns)
     if args.scaling:
         r["scaling"] = scaling_figures(args.mission, args.override, args.windows)
     if args.save:

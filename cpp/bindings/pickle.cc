@@ -131,6 +131,10 @@ void visit(IO& io, D& d) {
       io.matrix(layer.weights);
       io.matrix(layer.bias);
       io.vector(layer.weights_bf16);
+      io.scalar(layer.k_quad);
+      io.vector(layer.weights_i8);
+      io.vector(layer.row_scale);
+      io.vector(layer.row_offset);
     }
     io.scalar(b.weights_id);
     io.vector(b.live);
