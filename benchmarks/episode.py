@@ -231,10 +231,13 @@ def print_figures(r: dict, baseline: dict | None) -> None:
         now = sum(e["stages_s"][s]["best"] for s in OTHER_STAGES)
         then = sum(base_stages[s]["best"] for s in OTHER_STAGES)
         print(f"  {' + '.join(OTHER_STAGES)}: {now * 1e3:.1f} ms against {then * 1e3:.1f} ms, {now / then:.2f}x")
+    # The evaluators batch only a member's own episodes (evaluate/context.py run_jobs).
+    used = {"one member": f"the evaluators batch a member's episodes, up to B = {ROLLOUT_BATCH}",
+            "16 members": "the evaluators run each member alone, B = 1"}
     for kind, b in r["batches"].items():
         worst = min(f["over_b1"] for f in b.values())
-        print(f"  batched rollouts of {kind}: the slowest B is {worst:.2f}x B = 1 (target >= 1.00x; the "
-              f"evaluators run B = {ROLLOUT_BATCH})")
+        print(f"  batched rollouts of {kind}: the slowest B is {worst:.2f}x B = 1 (target >= 1.00x where "
+              f"batching is used; {used[kind]})")
     if "int8" in r["precisions"]:
         f = r["precisions"]["int8"]
         fp32_policy = f["fp32_policy_s"]

@@ -142,9 +142,10 @@ def test_bad_jobs_are_refused_before_they_run(make_evaluator, sides, job, fragme
         make_evaluator(sides, 1).evaluate([job])
 
 
-def test_a_task_of_many_episodes_runs_in_rollouts_of_at_most_rollout_batch(sides, distribution):
-    # Ray's tasks carry up to 50 episodes; a worker still runs them ROLLOUT_BATCH at a time, and the split
-    # changes no result (each episode has the bits it has alone).
+def test_a_task_batches_each_members_episodes_and_never_episodes_of_different_members(sides, distribution):
+    # Ray's tasks carry up to 50 episodes; a worker runs each job's (one member's) episodes ROLLOUT_BATCH at
+    # a time, since a lockstep batch pays only when its episodes share weights (docs/performance.md), and
+    # the split changes no result (each episode has the bits it has alone).
     from swarm_evolve.evaluate.context import ROLLOUT_BATCH, EvaluationContext, run_jobs
 
     widths = []
@@ -153,9 +154,17 @@ def test_a_task_of_many_episodes_runs_in_rollouts_of_at_most_rollout_batch(sides
         widths.append(len(seeds))
         return sim.rollout(members, seeds, gains=gains)
 
-    jobs = seeded_jobs(7, 5)  # 35 episodes
     batched, single = EvaluationContext(sides, recording), EvaluationContext(sides)
     batched.distributions = single.distributions = {"blue": distribution}
+    jobs = seeded_jobs(7, 5)  # 35 episodes of 7 members
     together = run_jobs(batched, jobs)
-    assert widths == [ROLLOUT_BATCH, ROLLOUT_BATCH, 35 - 2 * ROLLOUT_BATCH]
+    assert widths == [5] * 7
     assert scores(together) == [s for job in jobs for s in scores(run_jobs(single, [job]))]
+
+    widths.clear()
+    long_job = EpisodeJob(0, "blue", SeededMember(100, 1.0), tuple(range(35)))  # 35 episodes of one member
+    alone = run_jobs(batched, [long_job])
+    assert widths == [ROLLOUT_BATCH, ROLLOUT_BATCH, 35 - 2 * ROLLOUT_BATCH]
+    one_at_a_time = [run_jobs(single, [EpisodeJob(0, "blue", SeededMember(100, 1.0), (seed,))])[0] for seed in range(35)]
+    assert alone[0].scores["blue"] == [r.scores["blue"][0] for r in one_at_a_time]
+    assert alone[0].stats == [r.stats[0] for r in one_at_a_time]

@@ -19,8 +19,11 @@ from swarm_evolve.layout import Layout, WeightBlock
 from swarm_evolve.optim import make_chain_member, make_member
 
 
-# Episodes one rollout runs in lockstep, whatever a task carries: past about 16 the batch's observations and
-# activations no longer fit the L2 cache beside the weights, and episodes get slower (docs/performance.md).
+# Episodes of one member that a rollout runs in lockstep: they share each policy product, which pays
+# (base_attack, B 4-16: 1.09-1.10x B = 1), while past about 16 the batch's observations and activations no
+# longer fit the L2 cache beside the weights. Episodes of different members share nothing and a batch of
+# them only crowds the cache (B 16: 0.87x), so each job (one member) has rollouts of its own
+# (docs/performance.md).
 ROLLOUT_BATCH = 16
 
 
@@ -83,16 +86,17 @@ def _episode_inputs(context: EvaluationContext, job: EpisodeJob) -> tuple[dict, 
 
 
 def run_jobs(context: EvaluationContext, jobs: list[EpisodeJob]) -> list[SampleResult]:
-    """Runs the episodes of `jobs`, in job order, in rollouts of at most ROLLOUT_BATCH episodes."""
-    inputs = [_episode_inputs(context, job) for job in jobs]
-    members = [inputs[j][0] for j, job in enumerate(jobs) for _ in job.seeds]
-    gains = [inputs[j][1] for j, job in enumerate(jobs) for _ in job.seeds]
-    seeds = [seed for job in jobs for seed in job.seeds]
+    """Runs the episodes of `jobs`, in job order: each job's (one member's) in rollouts of at most
+    ROLLOUT_BATCH episodes, never a rollout across jobs."""
     started = time.perf_counter()
-    results = [result for b in range(0, len(seeds), ROLLOUT_BATCH)
-               for result in context.runner(context.simulator, members[b : b + ROLLOUT_BATCH],
-                                            seeds[b : b + ROLLOUT_BATCH], gains[b : b + ROLLOUT_BATCH])]
-    per_episode = (time.perf_counter() - started) / max(len(seeds), 1)
+    results = []
+    for job in jobs:
+        member, gains = _episode_inputs(context, job)
+        seeds = list(job.seeds)
+        for b in range(0, len(seeds), ROLLOUT_BATCH):
+            batch = seeds[b : b + ROLLOUT_BATCH]
+            results += context.runner(context.simulator, [member] * len(batch), batch, [gains] * len(batch))
+    per_episode = (time.perf_counter() - started) / max(sum(len(job.seeds) for job in jobs), 1)
     out = []
     for job in jobs:
         episodes, results = results[: len(job.seeds)], results[len(job.seeds):]
