@@ -1,7 +1,9 @@
-"""The learning studies of issue #17: ES, CEM and GASS at equal episode budgets, with intervals over seeds.
+"""The learning studies of issues #17 and #31: ES, CEM, GASS, NSR-ES and the GA at equal episode budgets, with intervals over seeds.
 
     .venv/bin/python benchmarks/learning.py small [--workers 2]    # base_attack_small, N 300, 150 it., 3 seeds
     .venv/bin/python benchmarks/learning.py paper [--workers 2]    # base_attack (the paper's), N 300, 60 it.
+    .venv/bin/python benchmarks/learning.py paper_seeds            # the same at the N 300 grid's defaults, 3 seeds
+    .venv/bin/python benchmarks/learning.py families               # NSR-ES and the GA beside ES, CEM, GASS
 
 Each run is a swarm-evolve run folder OUT/STUDY/ARM-seedS. A folder that holds the finished run (its
 metrics.csv up to the iterations asked for, and its final mean, latest.npz) is only re-tabulated; any other
@@ -50,13 +52,15 @@ from swarm_evolve.train import run_folder as rf
 @dataclass(frozen=True)
 class Arm:
     """One arm of a study: an algorithm, its episodes per sample m, and its settings: σ and lr (TrainConfig
-    fields) and algorithm options. Every arm states them all, so that a run folder reproduces what it was
-    trained with whatever the defaults are now; `name` names its run folders and its line."""
+    fields), algorithm options and mission overrides (`-O KEY=VALUE`, e.g. a network's precision). Every arm
+    states them all, so that a run folder reproduces what it was trained with whatever the defaults are now;
+    `name` names its run folders and its line."""
     name: str
     algo: str
     m: int = 1
     settings: tuple[tuple[str, float], ...] = ()
     options: tuple[tuple[str, object], ...] = ()
+    overrides: tuple[str, ...] = ()
 
 
 # The defaults of issue #17's grid (N 20), which the small and paper studies were trained with.
@@ -82,6 +86,12 @@ STUDIES = {
                                       Arm("cem", "cem", settings=CEM_17, options=CEM_17_OPTIONS),
                                       Arm("gass", "gass", settings=GASS_17, options=GASS_17_OPTIONS),
                                       Arm("es-lr0.003", "es", settings=(("sigma", 0.02), ("lr", 0.003))))),
+    # Issue #31 §2: the paper's mission and scale with 3 run seeds, each algorithm at the defaults of the
+    # N 300 grid (docs/tuning.md); ES's σ 0.01 is the grid's, not the paper's 0.02.
+    "paper_seeds": dict(mission="missions/base_attack.xml", population=300, iterations=60, seeds=3,
+                        test_every=5, arms=(Arm("es", "es", settings=ES_31),
+                                            Arm("cem", "cem", settings=CEM_31, options=CEM_31_OPTIONS),
+                                            Arm("gass", "gass", settings=GASS_31, options=GASS_31_OPTIONS))),
     # Issue #31 §3: the novelty-seeking ES and the Deep GA beside ES, CEM and GASS at the defaults of the
     # N 300 grid (docs/tuning.md); NSR-ES with its default behaviour, `position`.
     "families": dict(mission="missions/base_attack_small.xml", population=300, iterations=150, seeds=3,
@@ -92,30 +102,39 @@ STUDIES = {
                                               options=(("agents", 3), ("k", 10), ("behaviour", "position"))),
                                           Arm("ga", "ga", settings=(("sigma", 0.02), ("lr", 0.2)),
                                               options=(("candidates", 10),)))),
+    # Issue #30 §3: ES trains the network in the precision it flies in, int8 beside fp32, at equal episodes
+    # (the table) and at equal wall-clock (the table's last section; meaningful on a quiet machine only).
+    "precision": dict(mission="missions/base_attack_small.xml", population=300, iterations=150, seeds=3,
+                      test_every=10, equal_wall_clock=True,
+                      arms=(Arm("es", "es", settings=ES_31),
+                            Arm("es-int8", "es", settings=ES_31, overrides=("policies.0.precision=int8",)))),
 }
 # One colour per algorithm, as in the paper's Fig. 4. A variant arm, known by its name's suffix, gets a
 # line style of its own and, where it changes σ or the step, a colour of its own (None: its algorithm's),
 # so that it can be told apart from the algorithm at its defaults.
 COLOURS = {"es": "tab:blue", "cem": "tab:orange", "gass": "tab:green", "sep_cma": "tab:red", "nsr_es": "tab:brown",
            "ga": "tab:pink"}
-VARIANTS = {"-m3": (None, "--"), "-sigma": ("tab:cyan", ":"), "-lr": ("tab:purple", "-.")}
+VARIANTS = {"-m3": (None, "--"), "-sigma": ("tab:cyan", ":"), "-lr": ("tab:purple", "-."),
+            "-int8": ("tab:olive", "--")}
 
 
 def describe(arm: Arm) -> str:
     """The arm's settings for the table's header: σ, step and options, the defaults unless the arm sets them."""
     chosen = {**OPTIMIZERS[arm.algo].DEFAULTS, **dict(arm.settings)}
     options = "".join(f" {k} {v:g}" if isinstance(v, float) else f" {k} {v}" for k, v in arm.options)
-    return f"{arm.name} σ {chosen['sigma']:g} lr {chosen['lr']:g}{options}" + (f" m {arm.m}" if arm.m > 1 else "")
+    return (f"{arm.name} σ {chosen['sigma']:g} lr {chosen['lr']:g}{options}" + (f" m {arm.m}" if arm.m > 1 else "")
+            + "".join(f" -O {o}" for o in arm.overrides))
 
 
 def train(mission: str, folder: Path, algo: str, seed: int, population: int, iterations: int, m: int,
-          test_every: int, test_episodes: int, workers: int, final: bool = True, **settings) -> list[dict]:
+          test_every: int, test_episodes: int, workers: int, final: bool = True, overrides: tuple[str, ...] = (),
+          **settings) -> list[dict]:
     """One run to `iterations` in `folder`; returns its rows up to there. A folder holding the finished run
     (metrics to `iterations` or beyond, and, unless `final` is False, its final mean) is only read; any
     other is trained, continued from its checkpoint or, with none, from scratch."""
     config = TrainConfig(mission=mission, out=str(folder), algo=algo, iterations=iterations,
                          population=population, workers=workers, seed=seed, episodes_per_sample=m,
-                         test_every=test_every, test_episodes=test_episodes, **settings)
+                         test_every=test_every, test_episodes=test_episodes, overrides=overrides, **settings)
     # The Trainer checks that a folder which exists holds this run (its settings and mission).
     trainer = Trainer(config, resume=(folder / rf.CONFIG).exists(), progress=False)
     rows = read_metrics(folder)
@@ -224,8 +243,29 @@ def progress_table(runs: dict[str, list[list[dict]]]) -> list[str]:
     return lines
 
 
+def equal_wall_clock_lines(runs: dict[str, list[list[dict]]]) -> list[str]:
+    """Per seed, every arm's test median at its last test point within the wall-clock of the quickest arm's
+    whole run on that seed: the arms compared at an equal training time rather than equal episodes."""
+    n_seeds = min(len(seeds) for seeds in runs.values())
+    budgets = [min(seeds[s][-1]["wall_time"] for seeds in runs.values()) for s in range(n_seeds)]
+    lines = ["At an equal wall-clock per seed (the quickest arm's run on that seed: "
+             + ", ".join(f"{b:.0f} s" for b in budgets) + "), each arm's last test point within it:", "",
+             "| arm | iterations per seed | test median per seed | mean | bootstrap 95 % CI of the mean |",
+             "|---|---|---|---|---|"]
+    for arm, seeds in runs.items():
+        within = [[r for r in rows if r["test_median"] is not None and r["wall_time"] <= budget + 1e-9]
+                  for rows, budget in zip(seeds, budgets)]
+        if not all(within):
+            lines.append(f"| {arm} | no test point within the budget on some seed | | | |")
+            continue
+        points = [rows[-1] for rows in within]
+        row = table_row(arm, [p["test_median"] for p in points])
+        lines.append(row.replace(f"| {arm} |", f"| {arm} | {', '.join(str(p['iteration']) for p in points)} |", 1))
+    return lines
+
+
 def write_results(out: Path, header: str, baseline: list[float], runs: dict[str, list[list[dict]]], title: str,
-                  wide: tuple[int, dict[str, list[list[float]]]] | None = None) -> str:
+                  wide: tuple[int, dict[str, list[list[float]]]] | None = None, equal_wall_clock: bool = False) -> str:
     """Writes a study's OUT/table.md (the header line, each arm's final test medians with the bootstrap
     interval of their mean, the final means over `wide` = (episodes, {arm: each seed's scores}) held-out
     episodes when given, then the test median at each test point) and OUT/curves.png; returns the table."""
@@ -236,6 +276,8 @@ def write_results(out: Path, header: str, baseline: list[float], runs: dict[str,
     if wide is not None:
         lines += ["", *held_out_lines(*wide, "The final mean of each run")]
     lines += ["", "Test median of the mean at each test point, per seed:", "", *progress_table(runs)]
+    if equal_wall_clock:
+        lines += ["", *equal_wall_clock_lines(runs)]
     table = "\n".join(lines)
     (out / "table.md").write_text(table + "\n")
     plot(runs, out / "curves.png", title)
@@ -243,21 +285,26 @@ def write_results(out: Path, header: str, baseline: list[float], runs: dict[str,
 
 
 def held_out_lines(episodes: int, scores: dict[str, list[list[float]]], what: str) -> list[str]:
-    """The held-out table: per arm ({arm: each seed's scores}) the median per seed with the bootstrap 95 %
-    interval of their mean over seeds, then all its episodes pooled, their median with quartiles and a
-    bootstrap 95 % interval of that median (resampling episodes); `what` names the policies scored."""
+    """The held-out table: per arm ({arm: each seed's scores}) the median per seed, their median over seeds
+    with its interval over seeds (their range: for 3 seeds the range holds the median of the seeds'
+    distribution with probability 1 - 2/2^3 = 75 %), the bootstrap 95 % interval of their mean over seeds;
+    then all its episodes pooled, their median with quartiles and a bootstrap 95 % interval of that median
+    (resampling episodes); `what` names the policies scored."""
     lines = [f"{what} on {episodes} held-out test episodes of its run seed: the median "
-             f"per seed, with the bootstrap 95 % interval of their mean over seeds; then all the arm's "
-             f"episodes pooled, their median with quartiles, and a bootstrap 95 % interval of that median "
-             f"(resampling episodes):", "",
-             "| arm | median per seed | mean | bootstrap 95 % CI of the mean | pooled median (quartiles) "
-             "| bootstrap 95 % CI of the pooled median |", "|---|---|---|---|---|---|"]
+             f"per seed; their median over seeds with the seeds' range; the bootstrap 95 % interval of their "
+             f"mean over seeds; then all the arm's episodes pooled, their median with quartiles, and a "
+             f"bootstrap 95 % interval of that median (resampling episodes):", "",
+             "| arm | median per seed | median over seeds (range) | mean | bootstrap 95 % CI of the mean "
+             "| pooled median (quartiles) | bootstrap 95 % CI of the pooled median |", "|---|---|---|---|---|---|---|"]
     for arm, per_seed in scores.items():
+        medians = [float(np.median(v)) for v in per_seed]
         pooled = np.concatenate(per_seed)
         q25, q50, q75 = np.percentile(pooled, [25, 50, 75])
         low, high = bootstrap_ci(pooled, np.median)
-        lines.append(table_row(arm, [float(np.median(v)) for v in per_seed])
-                     + f" {q50:.2f} ({q25:.2f} to {q75:.2f}) | {low:.2f} to {high:.2f} |")
+        mean_low, mean_high = bootstrap_ci(medians)
+        lines.append(f"| {arm} | {', '.join(f'{v:.2f}' for v in medians)} | {np.median(medians):.2f} "
+                     f"({min(medians):.2f} to {max(medians):.2f}) | {np.mean(medians):.2f} | {mean_low:.2f} to "
+                     f"{mean_high:.2f} | {q50:.2f} ({q25:.2f} to {q75:.2f}) | {low:.2f} to {high:.2f} |")
     return lines
 
 
@@ -345,7 +392,7 @@ def main() -> int:
                 folder = out / f"{arm.name}-seed{seed}"
                 rows = train(mission, folder, arm.algo, seed, n, target, arm.m,
                              args.test_every or study["test_every"], args.test_episodes, args.workers,
-                             options=dict(arm.options), **dict(arm.settings))
+                             options=dict(arm.options), overrides=arm.overrides, **dict(arm.settings))
                 runs.setdefault(arm.name, []).append(rows)
                 print(f"{arm.name} seed {seed}: {rows[-1]['iteration']} iterations, {rows[-1]['episodes']} "
                       f"episodes, final test median {final_test(rows):.2f}", flush=True)
@@ -355,7 +402,7 @@ def main() -> int:
     wide = (wide_evaluation(out, mission, runs, n_seeds, args.final_episodes, args.workers, iterations)
             if args.final_episodes else None)
     print(write_results(out, header, baseline, runs, f"{Path(mission).stem}: N {population}, {n_seeds} seed(s) per arm",
-                        wide))
+                        wide, study.get("equal_wall_clock", False)))
     return 0
 
 

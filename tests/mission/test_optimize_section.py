@@ -42,8 +42,16 @@ def test_a_mission_without_the_section_has_none_and_its_dump_adds_none(tmp_path)
     assert spec.optimize is None and "optimize" not in dump_yaml(spec)
 
 
-def test_the_dump_reads_back_to_the_same_section(tmp_path):
-    spec = swarm_evolve.load_mission(TUNED.with_suffix(".yaml"))
+@pytest.mark.parametrize("team_line", ["  team: blue\n", ""])
+def test_the_dump_reads_back_to_the_same_section(tmp_path, team_line):
+    """With its team or without (the default: the only team flying the trained networks), as a run folder's
+    mission.yaml must for the run to resume."""
+    text = TUNED.with_suffix(".yaml").read_text()
+    assert "  team: blue\n" in text.split("optimize:")[1]
+    source = tmp_path / "tuned.yaml"
+    source.write_text(text.split("optimize:")[0] + "optimize:" + text.split("optimize:")[1].replace("  team: blue\n", team_line, 1))
+    spec = swarm_evolve.load_mission(source)
+    assert spec.optimize.team == ("blue" if team_line else "")
     path = tmp_path / "dumped.yaml"
     path.write_text(dump_yaml(spec))
     assert swarm_evolve.load_mission(path).optimize == spec.optimize

@@ -1,11 +1,13 @@
 """`swarm-evolve --algo ns_es / nsr_es` on the tiny training mission: the loop tells them each sample's BC,
 the archive grows by one per iteration, a run resumes bit for bit, and Ray repeats the local pool's run."""
 
+import json
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+from swarm_evolve import policy as policy_files
 from swarm_evolve.train import TrainConfig, Trainer, TrainError
 from swarm_evolve.train.run_folder import load_checkpoint, save_checkpoint
 from tests.train.test_training import MISSION, untimed
@@ -82,3 +84,17 @@ def test_a_run_whose_archive_holds_another_bc_is_refused_on_resume(tmp_path):
     with pytest.raises(TrainError, match=r"the checkpoint's archive holds behaviour characterisations of 3 entries, "
                                          r"but behaviour 'position' has 5"):
         Trainer(config(out, "nsr_es", iterations=2, options={"agents": 2}), resume=True, progress=False).run()
+
+
+@pytest.mark.parametrize("named, options, recorded", [("", {"agents": 2}, "position"),
+                                                      (NAMED, {"agents": 2}, "outcome"),
+                                                      (NAMED, {"agents": 2, "behaviour": "engagement"}, "engagement")])
+def test_the_bc_a_run_uses_is_recorded_in_its_config_and_policy(tmp_path, named, options, recorded):
+    """The BC comes from --option, the mission or the default; config.json and the policy file say which, so
+    the run folder resumes as the run it was when the default moves."""
+    mission = with_text(tmp_path, "interactions:", named + "interactions:")
+    out = tmp_path / "run"
+    Trainer(config(out, "nsr_es", mission=mission, iterations=1, options=options), progress=False).run()
+    assert json.loads((out / "config.json").read_text())["options"]["behaviour"] == recorded
+    assert policy_files.load(out / "latest.npz").metadata["settings"]["options"]["behaviour"] == recorded
+    Trainer(config(out, "nsr_es", mission=mission, options=options), resume=True, progress=False).run()

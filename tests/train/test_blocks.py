@@ -11,9 +11,11 @@ from swarm_evolve.cli import run as run_cli
 from swarm_evolve.layout import mission_layout
 from swarm_evolve.layout.files import load_member
 from swarm_evolve.optim.blockwise import Blockwise
+from swarm_evolve.optim.gass import GASS
 from swarm_evolve.policy import PolicyError
 from swarm_evolve.sim import Simulator
 from swarm_evolve.train import TIMING_COLUMNS, ConfigError, TrainConfig, Trainer
+from swarm_evolve.train.config import UNRECORDED_DEFAULTS
 
 TUNED = Path(__file__).parents[1] / "layout" / "missions" / "tuned.yaml"
 MIXED_BLOCKS = "  blocks:\n  - name: gains\n    algo: gass\n    sigma: 0.2\n    lr: 0.5\n"
@@ -132,3 +134,28 @@ def test_per_agent_copies_train_and_their_best_is_a_member_file_swarm_run_flies(
     assert load_member(best, layout).size == layout.size
     assert run_cli.main([str(per_agent), "--policy", str(best), "--json", "--seed", "3"]) == 0
     assert json.loads(capsys.readouterr().out)["teams"]["blue"]["score"] is not None
+
+
+def test_a_mission_block_of_another_algorithm_records_its_tuned_options(tmp_path):
+    """The section's gains block names GASS without a β: config.json records the β it ran with, so the folder
+    resumes as the run it was when GASS's default moves (docs/tuning.md)."""
+    mission = mixed_mission(tmp_path)
+    out = tmp_path / "run"
+    Trainer(config(mission, out, iterations=1), progress=False).run()
+    assert json.loads((out / "config.json").read_text())["blocks"] == {"gains": {"options": {"beta": GASS.DEFAULTS["beta"]}}}
+    resumed = Trainer(config(mission, out), resume=True, progress=False)
+    assert dict(resumed.sides[0].optimizer.parts)["gains"].beta == GASS.DEFAULTS["beta"]
+    given = Trainer(config(mission, tmp_path / "given", blocks={"gains": {"options": {"beta": 3.0}}}), progress=False)
+    assert dict(given.sides[0].optimizer.parts)["gains"].beta == 3.0
+
+
+def test_a_folder_from_before_block_options_were_recorded_resumes_with_the_values_of_then(tmp_path):
+    mission = mixed_mission(tmp_path)
+    out = tmp_path / "run"
+    Trainer(config(mission, out, iterations=1), progress=False).run()
+    path = out / "config.json"
+    stored = json.loads(path.read_text())
+    del stored["blocks"]  # as config.json was written before: the block ran with β 4, GASS's default then
+    path.write_text(json.dumps(stored))
+    resumed = Trainer(config(mission, out), resume=True, progress=False)
+    assert dict(resumed.sides[0].optimizer.parts)["gains"].beta == UNRECORDED_DEFAULTS["gass"]["beta"] == 4.0

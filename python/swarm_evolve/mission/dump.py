@@ -74,7 +74,9 @@ def _optimize(spec: OptimizeSpec) -> dict:
         given = {"sigma": b.sigma, "lr": b.lr, **dict(b.options)}
         return {"name": b.name, "algo": b.algo, **{k: v for k, v in given.items() if v is not None}}
 
-    return {"team": spec.team, "weights": [dataclasses.asdict(w) for w in spec.weights],
+    # An empty team is the default (the only team flying the trained networks), which the schema takes only
+    # when the key is absent: a run folder's mission.yaml must read back.
+    return {**({"team": spec.team} if spec.team else {}), "weights": [dataclasses.asdict(w) for w in spec.weights],
             "gains": [gain(g) for g in spec.gains], **({"blocks": [block(b) for b in spec.blocks]} if spec.blocks else {}),
             **({"behaviour": spec.behaviour} if spec.behaviour else {})}
 

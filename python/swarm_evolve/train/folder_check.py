@@ -11,6 +11,21 @@ from swarm_evolve.mission import MissionSpec, load_mission
 from swarm_evolve.mission.dump import dump_yaml
 from swarm_evolve.train import run_folder as rf
 from swarm_evolve.train.config import TrainConfig, TrainError, as_recorded_today
+from swarm_evolve.train.mission_settings import with_mission_block_options
+
+
+def stored_config(folder: Path) -> dict | None:
+    """The settings in the run folder's config.json; None where there is none."""
+    config_path = folder / rf.CONFIG
+    if not config_path.exists():
+        return None
+    try:
+        stored = json.loads(config_path.read_text())
+    except (OSError, ValueError) as error:
+        raise TrainError(f"{config_path} is unreadable ({error}); start the run again in another --out") from None
+    if not isinstance(stored, dict):
+        raise TrainError(f"{config_path} holds no mapping of training settings; start the run again in another --out")
+    return stored
 
 
 def prepare_folder(folder: Path, config: TrainConfig, resume: bool, mission: MissionSpec) -> None:
@@ -18,15 +33,16 @@ def prepare_folder(folder: Path, config: TrainConfig, resume: bool, mission: Mis
     ones, and the same mission content (wherever its file is now). Temporary files of a write a kill
     interrupted and the lock file do not count: a folder holding only those (or nothing) is a run killed
     before it wrote its config, so `--resume` starts it."""
-    config_path = folder / rf.CONFIG
-    if config_path.exists():
-        try:
-            stored = json.loads(config_path.read_text())
-        except (OSError, ValueError) as error:
-            raise TrainError(f"{config_path} is unreadable ({error}); start the run again in another --out") from None
-        if not isinstance(stored, dict):
-            raise TrainError(f"{config_path} holds no mapping of training settings; start the run again in another --out")
-        stored_identity = {k: v for k, v in as_recorded_today(stored).items() if k not in config.RESUMABLE}
+    stored = stored_config(folder)
+    if stored is not None:
+        recorded = dict(as_recorded_today(stored))
+        # A solo run (a TrainConfig; co-evolution takes no mission blocks) records its mission blocks' options.
+        blocks, algo = recorded.get("blocks") or {}, recorded.get("algo", "es")
+        if isinstance(config, TrainConfig) and isinstance(blocks, dict) and isinstance(algo, str):
+            filled = with_mission_block_options(blocks, algo, mission, blocks)
+            if filled != blocks:
+                recorded["blocks"] = filled
+        stored_identity = {k: v for k, v in recorded.items() if k not in config.RESUMABLE}
         differing = sorted(k for k in set(stored_identity) | set(config.identity())
                            if stored_identity.get(k) != config.identity().get(k))
         if differing:

@@ -24,12 +24,14 @@ from swarm_evolve.mission import load_mission
 from swarm_evolve.mission.dump import content_hash, dump_yaml
 from swarm_evolve.optim import OPTIMIZERS
 from swarm_evolve.optim.base import option_names
-from swarm_evolve.optim.behaviour import BEHAVIOURS, FRAMED, BaseFrame, base_frame, behaviour_matrix
+from swarm_evolve.optim.behaviour import (BEHAVIOURS, DEFAULT_BEHAVIOUR, FRAMED, BaseFrame, base_frame,
+                                         behaviour_matrix)
 from swarm_evolve.sim import PolicyInfo, Simulator
 from swarm_evolve.train import run_folder as rf
 from swarm_evolve.train.blocks import make_run_optimizer
 from swarm_evolve.train.config import TrainConfig, TrainError, check
-from swarm_evolve.train.folder_check import prepare_folder
+from swarm_evolve.train.folder_check import prepare_folder, stored_config
+from swarm_evolve.train.mission_settings import record_mission_settings
 from swarm_evolve.train.progress import Progress
 from swarm_evolve.train.sides import RULES, Side, block_columns, initial_vector
 from swarm_evolve.train.skipped import told_fitness
@@ -172,7 +174,8 @@ class Training:
         try:
             return base_frame(self.mission, team)
         except ValueError as error:
-            chosen = "" if "behaviour" in settings.options else f" ({settings.algo}'s default)"
+            named = self.mission.optimize.behaviour if self.mission.optimize is not None else ""
+            chosen = f" ({settings.algo}'s default)" if behaviour == DEFAULT_BEHAVIOUR and not named else ""
             raise TrainError(f"{self.mission.source}: {error}, so {settings.algo} cannot use behaviour "
                              f"'{behaviour}'{chosen}; choose another with --option behaviour=outcome or the "
                              "mission's optimize.behaviour") from None
@@ -397,6 +400,8 @@ class Trainer(Training):
             raise TrainError("init: TEAM=FILE says which co-evolved team starts from a file; a solo run starts "
                              "from one: --init FILE")
         super().__init__(config, config, resume, progress, runner, tensorboard)
+        config = record_mission_settings(config, self.mission, stored_config(self.folder))
+        self.config = self.train = config
         target = choose_target(self.sim, config)
         self._check_folder()
         blocks = self.mission.optimize.blocks if self.mission.optimize is not None else ()
