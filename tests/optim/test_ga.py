@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from swarm_evolve.evaluate import ChainMember, population_distribution, population_members
+from swarm_evolve.evaluate.chain_cache import ChainCache
 from swarm_evolve.evaluate.context import EvaluationContext
 from swarm_evolve.optim import GA, ChainPopulation, make_chain_member, make_noise, make_optimizer
 from tests.optim.conftest import sphere_fitness
@@ -72,10 +73,12 @@ def test_the_workers_rebuild_the_members_the_optimizer_scores():
     pop = opt.ask(np.random.SeedSequence(9))
     members = population_members(pop)
     assert all(isinstance(m, ChainMember) for m in members)
-    context = EvaluationContext.__new__(EvaluationContext)
+    context = EvaluationContext.__new__(EvaluationContext)  # no mission: the sphere's 10 parameters
     context.distributions = {"blue": population_distribution(pop)}
-    for i, member in enumerate(members):
-        assert context.vector("blue", member).tobytes() == pop.member(i).tobytes()
+    context._chains = {"blue": ChainCache()}
+    for _ in range(2):  # decoded, then from the worker's cache (evaluate/chain_cache.py)
+        for i, member in enumerate(members):
+            assert context.vector("blue", member).tobytes() == pop.member(i).tobytes()
 
 
 def test_a_checkpoint_that_is_not_chains_is_refused_and_leaves_the_state():

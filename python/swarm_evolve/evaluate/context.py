@@ -13,10 +13,11 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from swarm_evolve.evaluate.chain_cache import ChainCache
 from swarm_evolve.evaluate.jobs import (ChainMember, Distribution, EpisodeJob, ExplicitMember, SampleResult,
                                         SeededMember)
 from swarm_evolve.layout import Layout, WeightBlock
-from swarm_evolve.optim import make_chain_member, make_member
+from swarm_evolve.optim import make_member
 
 
 # Episodes of one member that a rollout runs in lockstep: they share each policy product, which pays
@@ -50,6 +51,7 @@ class EvaluationContext:
         self.mission = layouts[0].mission
         self.runner = runner or rollout
         self.distributions: dict[str, Distribution] = {}
+        self._chains = {side: ChainCache() for side in self.sides}
         self._simulator = None
 
     def vector(self, side: str, member) -> np.ndarray:
@@ -59,7 +61,7 @@ class EvaluationContext:
         if distribution is None:
             raise ValueError(f"side '{side}' has no published distribution to rebuild a seeded member from")
         if isinstance(member, ChainMember):
-            return make_chain_member(distribution.centre, distribution.sigma, member.chain)
+            return self._chains[side].member(distribution.centre, distribution.sigma, member.chain)
         if member.sign == 0.0:
             return distribution.centre
         return make_member(distribution.centre, distribution.sigma, member.noise_seed, member.sign)

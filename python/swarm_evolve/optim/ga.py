@@ -2,7 +2,8 @@
 
 A genome is its chain of mutation seeds (τ_1, ..., τ_n): θ = θ_0 + Σ_j σ ε(τ_j), θ_0 the run's x0, so a
 generation travels to the workers as seed chains and each worker rebuilds its members (population.py,
-``make_chain_member``); rebuilding costs n noise draws, n the genome's age in generations.
+``make_chain_member``); rebuilding from θ_0 costs n noise draws, n the genome's age in generations, so
+workers start from the genome's longest ancestor they hold (evaluate/chain_cache.py).
 
 Each generation of N members is
 

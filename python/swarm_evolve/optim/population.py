@@ -32,7 +32,11 @@ def make_member(center: np.ndarray, sigma: np.ndarray | float, seed: int, sign: 
 
 def make_chain_member(origin: np.ndarray, sigma: np.ndarray | float, chain) -> np.ndarray:
     """θ = θ_0 + Σ_j σ ⊙ ε(seed_j), one mutation per seed of the chain, in chain order (the Deep GA's
-    encoding, Such et al. 2017 Sec. 3): what a worker calls to rebuild a GA genome from its seeds."""
+    encoding, Such et al. 2017 Sec. 3): what a worker calls to rebuild a GA genome from its seeds.
+
+    ``origin`` may instead be an ancestor's decoded θ with ``chain`` the seeds it lacks: the sum runs in
+    chain order, one rounding per term, so resuming from a prefix gives the bits of decoding from θ_0
+    (evaluate/chain_cache.py relies on it)."""
     theta = np.asarray(origin, dtype=np.float64).copy()
     sigma = np.asarray(sigma, dtype=np.float64)
     for seed in chain:

@@ -11,7 +11,7 @@ from swarm_evolve.mission import MissionSpec, load_mission
 from swarm_evolve.mission.dump import dump_yaml
 from swarm_evolve.train import run_folder as rf
 from swarm_evolve.train.config import TrainConfig, TrainError, as_recorded_today
-from swarm_evolve.train.mission_settings import with_mission_block_options
+from swarm_evolve.train.mission_settings import with_stored_block_options
 
 
 def stored_config(folder: Path) -> dict | None:
@@ -39,7 +39,7 @@ def prepare_folder(folder: Path, config: TrainConfig, resume: bool, mission: Mis
         # A solo run (a TrainConfig; co-evolution takes no mission blocks) records its mission blocks' options.
         blocks, algo = recorded.get("blocks") or {}, recorded.get("algo", "es")
         if isinstance(config, TrainConfig) and isinstance(blocks, dict) and isinstance(algo, str):
-            filled = with_mission_block_options(blocks, algo, mission, blocks)
+            filled = with_stored_block_options(blocks, algo, mission)
             if filled != blocks:
                 recorded["blocks"] = filled
         stored_identity = {k: v for k, v in recorded.items() if k not in config.RESUMABLE}

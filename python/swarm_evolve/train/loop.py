@@ -31,7 +31,7 @@ from swarm_evolve.train import run_folder as rf
 from swarm_evolve.train.blocks import make_run_optimizer
 from swarm_evolve.train.config import TrainConfig, TrainError, check
 from swarm_evolve.train.folder_check import prepare_folder, stored_config
-from swarm_evolve.train.mission_settings import record_mission_settings
+from swarm_evolve.train.mission_settings import mission_behaviour, record_mission_settings
 from swarm_evolve.train.progress import Progress
 from swarm_evolve.train.sides import RULES, Side, block_columns, initial_vector
 from swarm_evolve.train.skipped import told_fitness
@@ -161,7 +161,7 @@ class Training:
     def _mission_behaviour(self, settings: TrainConfig) -> TrainConfig:
         """The settings with the mission's optimize.behaviour as the algorithm's `behaviour` option, where the
         algorithm takes one and --option gave none (--option overrides the mission)."""
-        named = self.mission.optimize.behaviour if self.mission.optimize is not None else ""
+        named = mission_behaviour(self.mission)
         cls = OPTIMIZERS.get(settings.algo)
         if not named or cls is None or "behaviour" not in option_names(cls) or "behaviour" in settings.options:
             return settings
@@ -174,7 +174,7 @@ class Training:
         try:
             return base_frame(self.mission, team)
         except ValueError as error:
-            named = self.mission.optimize.behaviour if self.mission.optimize is not None else ""
+            named = mission_behaviour(self.mission)
             chosen = f" ({settings.algo}'s default)" if behaviour == DEFAULT_BEHAVIOUR and not named else ""
             raise TrainError(f"{self.mission.source}: {error}, so {settings.algo} cannot use behaviour "
                              f"'{behaviour}'{chosen}; choose another with --option behaviour=outcome or the "

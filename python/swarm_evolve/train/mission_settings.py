@@ -25,6 +25,11 @@ from swarm_evolve.optim.behaviour import DEFAULT_BEHAVIOUR
 from swarm_evolve.train.config import UNRECORDED_DEFAULTS, TrainConfig, tuned_options
 
 
+def mission_behaviour(mission: MissionSpec) -> str:
+    """The behaviour characterisation the mission's optimize section names; "" where it names none."""
+    return mission.optimize.behaviour if mission.optimize is not None else ""
+
+
 def record_mission_settings(config: TrainConfig, mission: MissionSpec, stored: dict | None) -> TrainConfig:
     """`config` with the mission's resolved settings recorded; `stored` is the run folder's config.json
     (None for a new folder)."""
@@ -35,8 +40,7 @@ def record_mission_settings(config: TrainConfig, mission: MissionSpec, stored: d
     stored_options = (stored or {}).get("options")
     written_before = stored is not None and not (isinstance(stored_options, dict) and "behaviour" in stored_options)
     if cls is not None and "behaviour" in option_names(cls) and "behaviour" not in options and not written_before:
-        named = mission.optimize.behaviour if mission.optimize is not None else ""
-        options = {**options, "behaviour": named or DEFAULT_BEHAVIOUR}
+        options = {**options, "behaviour": mission_behaviour(mission) or DEFAULT_BEHAVIOUR}
     return dataclasses.replace(config, blocks=blocks, options=options)
 
 
@@ -60,3 +64,9 @@ def with_mission_block_options(blocks: dict, run_algo: str, mission: MissionSpec
         if missing:
             out[spec.name] = {**given, "options": {**missing, **given_options}}
     return out
+
+
+def with_stored_block_options(stored_blocks: dict, run_algo: str, mission: MissionSpec) -> dict:
+    """A stored config's `blocks` filled as its run resolved them (with_mission_block_options): an entry
+    missing there was written before block options were recorded."""
+    return with_mission_block_options(stored_blocks, run_algo, mission, stored_blocks)

@@ -1,0 +1,71 @@
+"""`ChainCache`: a worker's decoded GA genomes, so a child costs one noise draw instead of its whole chain.
+
+A Deep GA genome is its chain of mutation seeds (optim/ga.py, Such et al. 2017 Sec. 3), and decoding it
+from θ_0 costs one noise draw per generation of its age: 155 ms of CPU a member at generation 150 of the
+71,003-parameter network (1.3 ms a draw on an AMD EPYC Zen 3 core), more than its episode. A child is its parent's chain plus
+one seed, and its parent was a member of the previous generation, decoded by some worker. So each worker keeps the genomes it decoded, keyed by chain, and decodes a member from its
+longest cached prefix (make_chain_member from that ancestor): the same additions in the same order, so
+the same bits as decoding from θ_0 (tests/evaluate/test_chain_cache.py).
+
+The cache holds at most BUDGET_BYTES of vectors per side, least recently used first out, and is emptied
+when the side's published centre or σ changes (another run on the same pool).
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+
+import numpy as np
+
+from swarm_evolve.optim import make_chain_member
+
+# A worker keeps about two generations of its share of the members: at N = 300 on two workers and a
+# 71k-parameter network, 150 members of 570 KB a generation. Older genomes are rarely parents.
+BUDGET_BYTES = 256 * 2**20
+
+
+class ChainCache:
+    """Decoded genomes of one side's GA distribution (centre θ_0, σ), keyed by their seed chains."""
+
+    def __init__(self, budget_bytes: int = BUDGET_BYTES):
+        self.budget_bytes = int(budget_bytes)
+        self._vectors: OrderedDict[tuple[int, ...], np.ndarray] = OrderedDict()
+        self._centre: np.ndarray | None = None
+        self._sigma: np.ndarray | None = None
+
+    def __len__(self) -> int:
+        return len(self._vectors)
+
+    def member(self, centre: np.ndarray, sigma: np.ndarray, chain: tuple[int, ...]) -> np.ndarray:
+        """θ_0 + Σ_j σ ⊙ ε(chain_j), read-only, with the bits of make_chain_member(centre, sigma, chain)."""
+        self._follow(centre, sigma)
+        chain = tuple(chain)
+        known = next((k for k in range(len(chain), 0, -1) if chain[:k] in self._vectors), 0)
+        if known == len(chain) and known:
+            self._vectors.move_to_end(chain)
+            return self._vectors[chain]
+        start = self._vectors[chain[:known]] if known else centre
+        theta = make_chain_member(start, sigma, chain[known:])
+        theta.flags.writeable = False
+        self._keep(chain, theta)
+        return theta
+
+    def _follow(self, centre: np.ndarray, sigma: np.ndarray) -> None:
+        """Empties the cache when the distribution is not the one its genomes were decoded against."""
+        if centre is self._centre and sigma is self._sigma:
+            return
+        same = (self._centre is not None and np.array_equal(centre, self._centre)
+                and np.array_equal(sigma, self._sigma))
+        if not same:
+            self._vectors.clear()
+        # Each publication copies the distribution afresh; holding the new arrays keeps the check above to
+        # an identity test for the rest of the iteration.
+        self._centre, self._sigma = centre, sigma
+
+    def _keep(self, chain: tuple[int, ...], theta: np.ndarray) -> None:
+        if not chain:
+            return  # θ_0 itself is the centre; nothing to save
+        most = max(1, self.budget_bytes // max(theta.nbytes, 1))
+        self._vectors[chain] = theta
+        while len(self._vectors) > most:
+            self._vectors.popitem(last=False)
