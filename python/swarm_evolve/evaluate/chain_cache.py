@@ -1,11 +1,13 @@
-"""`ChainCache`: a worker's decoded GA genomes, so a child costs one noise draw instead of its whole chain.
+"""`ChainCache`: a worker's decoded GA genomes, so a child costs a few noise draws instead of its whole chain.
 
 A Deep GA genome is its chain of mutation seeds (optim/ga.py, Such et al. 2017 Sec. 3), and decoding it
 from θ_0 costs one noise draw per generation of its age: 155 ms of CPU a member at generation 150 of the
-71,003-parameter network (1.3 ms a draw on an AMD EPYC Zen 3 core), more than its episode. A child is its parent's chain plus
-one seed, and its parent was a member of the previous generation, decoded by some worker. So each worker keeps the genomes it decoded, keyed by chain, and decodes a member from its
-longest cached prefix (make_chain_member from that ancestor): the same additions in the same order, so
-the same bits as decoding from θ_0 (tests/evaluate/test_chain_cache.py).
+71,003-parameter network (1.3 ms a draw on an AMD EPYC Zen 3 core), several times its episode. A child is
+its parent's chain plus one seed, and its parent was a member of the previous generation, decoded by one
+of the W workers. So each worker keeps the genomes it decoded, keyed by chain, and decodes a member from
+its longest cached prefix (make_chain_member from that ancestor): the same additions in the same order,
+so the same bits as decoding from θ_0 (tests/evaluate/test_chain_cache.py). A worker holds a given
+ancestor about one time in W, so a child costs about W draws, whatever its age.
 
 The cache holds at most BUDGET_BYTES of vectors per side, least recently used first out, and is emptied
 when the side's published centre or σ changes (another run on the same pool).
@@ -19,8 +21,8 @@ import numpy as np
 
 from swarm_evolve.optim import make_chain_member
 
-# A worker keeps about two generations of its share of the members: at N = 300 on two workers and a
-# 71k-parameter network, 150 members of 570 KB a generation. Older genomes are rarely parents.
+# At N = 300 and a 71k-parameter network (570 KB a genome), a worker of W decodes 300 / W genomes a
+# generation, so this keeps its last 1.5 W generations: deep enough for the ~W it looks back.
 BUDGET_BYTES = 256 * 2**20
 
 
