@@ -51,6 +51,24 @@ def test_cached_members_have_the_bits_of_decoding_from_the_origin_and_cost_one_d
         previous = pop
 
 
+def test_with_two_workers_a_child_costs_about_one_draw_however_old(draws):
+    # Members dealt at random to two workers, as a LocalPool's chunks are: a worker holds a given parent
+    # only about half the time, and then decodes it from an older ancestor and keeps it for its siblings.
+    generations = _generations(40, dim=8)
+    expected = [[make_chain_member(pop.center, pop.sigma, chain) for chain in pop.chains] for pop in generations]
+    # Each keeps about 3 generations of its share (8 genomes a generation), as BUDGET_BYTES does at N 300.
+    caches, deal = [ChainCache(24 * 8 * 8), ChainCache(24 * 8 * 8)], np.random.default_rng(4)
+    for k, (pop, reference) in enumerate(zip(generations, expected)):
+        if k == 30:
+            draws.clear()
+        for chain, theta in zip(pop.chains, reference):
+            assert np.array_equal(caches[deal.integers(2)].member(pop.center, pop.sigma, chain), theta)
+    late = [len(chain) for pop in generations[30:] for chain in pop.chains]
+    # From θ_0 the last 10 generations would cost their chains' lengths, over 20 draws a member; from the
+    # cache 1.3 (1.95 when a worker keeps only the genomes it was asked for, not their parents).
+    assert np.mean(late) > 20 and len(draws) < 1.6 * len(late)
+
+
 def test_the_budget_bounds_the_cache_and_an_evicted_ancestor_is_decoded_again():
     generations = _generations(8, dim=10)
     vector_bytes = generations[0].center.nbytes
@@ -66,12 +84,12 @@ def test_a_new_distribution_empties_the_cache():
     centre, sigma = np.zeros(5), np.full(5, 0.5)
     cache = ChainCache()
     cache.member(centre, sigma, (3, 4))
-    assert len(cache) == 1
+    assert len(cache) == 2  # the genome and its parent
     cache.member(centre.copy(), sigma.copy(), (3, 4, 5))  # the same distribution, published again
-    assert len(cache) == 2
+    assert len(cache) == 3
     moved = centre + 1.0
     theta = cache.member(moved, sigma, (3, 4))
-    assert np.array_equal(theta, make_chain_member(moved, sigma, (3, 4))) and len(cache) == 1
+    assert np.array_equal(theta, make_chain_member(moved, sigma, (3, 4))) and len(cache) == 2
 
 
 def test_members_are_read_only_and_the_empty_chain_is_the_centre():

@@ -1,13 +1,15 @@
-"""`ChainCache`: a worker's decoded GA genomes, so a child costs a few noise draws instead of its whole chain.
+"""`ChainCache`: a worker's decoded GA genomes, so a child costs about one noise draw instead of its whole chain.
 
 A Deep GA genome is its chain of mutation seeds (optim/ga.py, Such et al. 2017 Sec. 3), and decoding it
-from θ_0 costs one noise draw per generation of its age: 155 ms of CPU a member at generation 150 of the
+from θ_0 costs one noise draw per generation of its age: 130-155 ms of CPU a member at generation 150 of the
 71,003-parameter network (1.3 ms a draw on an AMD EPYC Zen 3 core), several times its episode. A child is
 its parent's chain plus one seed, and its parent was a member of the previous generation, decoded by one
 of the W workers. So each worker keeps the genomes it decoded, keyed by chain, and decodes a member from
 its longest cached prefix (make_chain_member from that ancestor): the same additions in the same order,
-so the same bits as decoding from θ_0 (tests/evaluate/test_chain_cache.py). A worker holds a given
-ancestor about one time in W, so a child costs about W draws, whatever its age.
+so the same bits as decoding from θ_0 (tests/evaluate/test_chain_cache.py). A worker holds a given parent
+about one time in W; when it does not, it decodes the parent from an older ancestor and keeps it, so the
+parent's other children cost one draw each. benchmarks/ga_decode.py measures it at generation 150, N 300,
+71,003 parameters: 1.1 draws a member on 2 workers, 2.2 on 8, against 144 from θ_0.
 
 The cache holds at most BUDGET_BYTES of vectors per side, least recently used first out, and is emptied
 when the side's published centre or σ changes (another run on the same pool).
@@ -21,8 +23,8 @@ import numpy as np
 
 from swarm_evolve.optim import make_chain_member
 
-# At N = 300 and a 71k-parameter network (570 KB a genome), a worker of W decodes 300 / W genomes a
-# generation, so this keeps its last 1.5 W generations: deep enough for the ~W it looks back.
+# 470 genomes of the 71k-parameter network (570 KB each): at N = 300 a worker of W decodes 300 / W of them
+# and some of their parents a generation, so this spans several of its generations.
 BUDGET_BYTES = 256 * 2**20
 
 
@@ -46,7 +48,15 @@ class ChainCache:
         if known == len(chain) and known:
             self._vectors.move_to_end(chain)
             return self._vectors[chain]
+        if known:
+            self._vectors.move_to_end(chain[:known])  # an ancestor in use stays: its other descendants need it
         start = self._vectors[chain[:known]] if known else centre
+        if known < len(chain) - 1:
+            # The parent is kept too: its other children (about N / T of them) then cost one draw each.
+            start = make_chain_member(start, sigma, chain[known:-1])
+            start.flags.writeable = False
+            self._keep(chain[:-1], start)
+            known = len(chain) - 1
         theta = make_chain_member(start, sigma, chain[known:])
         theta.flags.writeable = False
         self._keep(chain, theta)
