@@ -13,12 +13,12 @@ noise draws per member, from the cache and from θ_0 (make_chain_member), and ch
 
 from __future__ import annotations
 
-import argparse
 import time
 
 import numpy as np
 
 import swarm_evolve.optim.population as population
+from swarm_evolve.cli.common import Parser
 from swarm_evolve.evaluate.chain_cache import ChainCache
 from swarm_evolve.optim import make_chain_member, make_optimizer
 
@@ -26,7 +26,7 @@ from cpu_timing import pin
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser = Parser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--params", type=int, default=71_003, help="parameters (default: the paper's network)")
     parser.add_argument("--population", type=int, default=300)
     parser.add_argument("--generations", type=int, default=150)
