@@ -53,14 +53,9 @@ class ChainCache:
         start = self._vectors[chain[:known]] if known else centre
         if known < len(chain) - 1:
             # The parent is kept too: its other children (about N / T of them) then cost one draw each.
-            start = make_chain_member(start, sigma, chain[known:-1])
-            start.flags.writeable = False
-            self._keep(chain[:-1], start)
+            start = self._decode(start, sigma, chain[:-1], known)
             known = len(chain) - 1
-        theta = make_chain_member(start, sigma, chain[known:])
-        theta.flags.writeable = False
-        self._keep(chain, theta)
-        return theta
+        return self._decode(start, sigma, chain, known)
 
     def _follow(self, centre: np.ndarray, sigma: np.ndarray) -> None:
         """Empties the cache when the distribution is not the one its genomes were decoded against."""
@@ -74,10 +69,14 @@ class ChainCache:
         # an identity test for the rest of the iteration.
         self._centre, self._sigma = centre, sigma
 
-    def _keep(self, chain: tuple[int, ...], theta: np.ndarray) -> None:
+    def _decode(self, start: np.ndarray, sigma: np.ndarray, chain: tuple[int, ...], known: int) -> np.ndarray:
+        """`chain`'s genome from `start`, the decoded genome of its first `known` seeds; kept, read-only."""
+        theta = make_chain_member(start, sigma, chain[known:])
+        theta.flags.writeable = False
         if not chain:
-            return  # θ_0 itself is the centre; nothing to save
-        most = max(1, self.budget_bytes // max(theta.nbytes, 1))
+            return theta  # θ_0 itself is the centre; nothing to save
         self._vectors[chain] = theta
+        most = max(1, self.budget_bytes // max(theta.nbytes, 1))
         while len(self._vectors) > most:
             self._vectors.popitem(last=False)
+        return theta
