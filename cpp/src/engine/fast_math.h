@@ -1,7 +1,8 @@
 // Scalar kernels for atan2 and the cos and sin of 2 pi u, built from arithmetic and ternaries only, so
-// that a loop of them over SIMD lanes vectorizes (plugins/motion/lane_math.h, the observations' heading
-// frames); the controllers and `neural` call them directly, so every part of the engine computes these
-// angles alike.
+// that a loop of them over SIMD lanes can vectorize (plugins/motion/lane_math.h, the observations' heading
+// frames; GCC 12 leaves the motion lanes' atan2 loop scalar, with branches: docs/performance.md, "The
+// other stages, function by function"); the controllers and `neural` call them directly, so every part of
+// the engine computes these angles alike.
 //
 // atan2 (within 4 ulp of the exact angle; tests/physics/test_lane_math.py):
 //  1. Octant: with hi = max(|x|, |y|), lo = min(|x|, |y|), the angle a = atan(lo / hi) is in [0, pi/4].
