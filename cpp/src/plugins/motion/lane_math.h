@@ -1,9 +1,10 @@
 // Inverse trigonometry, and cos and sin of 2 pi u, on lanes. Eigen 3.4 vectorizes exp and sqrt for
 // doubles but not atan2, asin, cos or sin, and a libm call per lane would undo the packing, so each
 // lane runs the branch-free kernels of engine/fast_math.h, in one loop over the lanes (which GCC 12
-// compiles scalar for atan2, docs/performance.md: vectorizing it changes the episodes' bits). Accuracy (tests/physics/test_lane_math.py): atan2 within 4 ulp of the exact angle, asin
-// within 6, cos(2 pi u) and sin(2 pi u) within 1.9e-16 absolute (derived in engine/fast_math.h), with
-// FMA or without.
+// compiles scalar for atan2, docs/performance.md: vectorizing it changes the episodes' bits).
+// Accuracy (tests/physics/test_lane_math.py): atan2 within 4 ulp of the exact angle, asin within 6,
+// cos(2 pi u) and sin(2 pi u) within 1.9e-16 absolute (derived in engine/fast_math.h), with FMA or
+// without.
 #pragma once
 
 #include "engine/fast_math.h"
