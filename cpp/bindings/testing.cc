@@ -25,8 +25,8 @@ using FloatArray = py::array_t<float, py::array::c_style | py::array::forcecast>
 // Applies one of the motion models' lane functions (plugins/motion/lane_math.h) to whole arrays, eight
 // values at a time. The last pack is padded with its last value.
 py::array_t<double> lane_function(const std::string& name, const DoubleArray& a, const DoubleArray& b) {
-  if (name != "atan2" && name != "asin" && name != "cos_2pi" && name != "sin_2pi")
-    throw std::invalid_argument("unknown lane function '" + name + "' (atan2, asin, cos_2pi or sin_2pi)");
+  if (name != "atan2" && name != "atan2_loop" && name != "asin" && name != "cos_2pi" && name != "sin_2pi")
+    throw std::invalid_argument("unknown lane function '" + name + "' (atan2, atan2_loop, asin, cos_2pi or sin_2pi)");
   if (a.size() != b.size()) throw std::invalid_argument("lane_function: the two arrays differ in size");
   const py::ssize_t n = a.size();
   py::array_t<double> out(n);
@@ -41,6 +41,8 @@ py::array_t<double> lane_function(const std::string& name, const DoubleArray& a,
     Lane r, c, s;
     if (name == "atan2") {
       r = lane_atan2(x, y);
+    } else if (name == "atan2_loop") {
+      r = lane_atan2_loop(x, y);
     } else if (name == "asin") {
       r = lane_asin(x);
     } else {
@@ -124,7 +126,8 @@ double time_policy_forward(const ModelHandle& handle, const std::string& name, c
 void bind_testing(py::module_& t) {
   t.doc() = "test and benchmark hooks into engine internals (not API)";
   t.def("lane_function", &lane_function, py::arg("name"), py::arg("a"), py::arg("b"),
-        "atan2(a, b), asin(a), cos(2 pi a) or sin(2 pi a) as the engine computes them on SIMD lanes.");
+        "atan2(a, b) (on vectors, or atan2_loop: in a loop over the lanes), asin(a), cos(2 pi a) or "
+        "sin(2 pi a) as the engine computes them on SIMD lanes.");
   t.def("k_nearest", &k_nearest, py::arg("pos"), py::arg("team"), py::arg("k") = kObsAllies,
         py::arg("sensor_range") = 0.0, py::arg("packed") = false,
         "Indices of the k nearest allies and enemies of every point; packed: the sense stage's scan.");

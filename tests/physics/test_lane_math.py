@@ -17,7 +17,8 @@ def ulps(got, want):
     return (np.abs(got.astype(LD) - want) / np.spacing(np.maximum(np.abs(want64), np.finfo(float).tiny))).astype(float)
 
 
-def test_atan2_matches_libm_in_every_octant_and_sector():
+def atan2_inputs():
+    """Angles all round at radii over 16 decades, and the points where the reduction switches."""
     rng = np.random.default_rng(1)
     angles = rng.uniform(-np.pi, np.pi, 200_000)
     radii = 10.0 ** rng.uniform(-8, 8, angles.size)
@@ -26,8 +27,29 @@ def test_atan2_matches_libm_in_every_octant_and_sector():
     edges = np.tan(np.array([1, 3, 5]) * np.pi / 24)
     y = np.concatenate([y, edges, -edges, [1.0, -1.0, 1.0, -1.0], edges * 1e300])
     x = np.concatenate([x, np.ones(3), -np.ones(3), [1.0, 1.0, -1.0, -1.0], np.ones(3) * 1e300])
-    got = _core._testing.lane_function("atan2", y, x)
+    return y, x
+
+
+SPECIAL = np.array([0.0, -0.0, 1.0, -1.0, np.inf, -np.inf, np.nan, 1e-320, -1e-320, 1e308, -1e308])
+
+
+@pytest.mark.parametrize("name", ["atan2", "atan2_loop"])
+def test_atan2_matches_libm_in_every_octant_and_sector(name):
+    y, x = atan2_inputs()
+    got = _core._testing.lane_function(name, y, x)
     assert ulps(got, np.arctan2(y.astype(LD), x.astype(LD))).max() <= 4
+
+
+def test_atan2_on_vectors_gives_the_loops_bits():
+    # The air data runs atan2 on vectors, the Euler angles in a loop over the lanes (lane_math.h): one
+    # kernel, so the two must agree to the bit, special values (zeros of either sign, infinities, NaN,
+    # subnormals) included.
+    y, x = atan2_inputs()
+    yy, xx = np.meshgrid(SPECIAL, SPECIAL)
+    y, x = np.concatenate([y, yy.ravel()]), np.concatenate([x, xx.ravel()])
+    vector = _core._testing.lane_function("atan2", y, x)
+    loop = _core._testing.lane_function("atan2_loop", y, x)
+    assert np.array_equal(vector.view(np.uint64), loop.view(np.uint64))
 
 
 def test_atan2_of_axes_and_zero():

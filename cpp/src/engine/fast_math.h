@@ -1,8 +1,9 @@
-// Scalar kernels for atan2 and the cos and sin of 2 pi u, built from arithmetic and ternaries only, so
-// that a loop of them over SIMD lanes can vectorize (plugins/motion/lane_math.h, the observations' heading
-// frames; GCC 12 leaves the motion lanes' atan2 loop scalar, with branches: docs/performance.md, "The
-// other stages, function by function"); the controllers and `neural` call them directly, so every part of
-// the engine computes these angles alike.
+// Kernels for atan2 and the cos and sin of 2 pi u, built from arithmetic and selects only. atan2 is
+// written once, for a double and for a native vector of 4 doubles (Vector4d): the controllers, `neural`
+// and the Euler angles of the motion models' lanes call it on doubles, the fixed wing's air data on
+// vectors (plugins/motion/lane_math.h). GCC 12 compiles a loop of the double form over the lanes scalar,
+// with a branch per select (docs/performance.md, "The other stages, function by function"). The cos and
+// sin kernel runs on doubles, in loops over lanes (the observations' heading frames, the motion noise).
 //
 // atan2 (within 4 ulp of the exact angle; tests/physics/test_lane_math.py):
 //  1. Octant: with hi = max(|x|, |y|), lo = min(|x|, |y|), the angle a = atan(lo / hi) is in [0, pi/4].
@@ -17,30 +18,62 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 
 namespace swarm {
 
-// atan2(y, x), branch-free (ternaries only), so that a loop of it over SIMD lanes vectorizes.
-inline double atan2_kernel(double y, double x) {
+// A GCC vector of 4 doubles, one AVX2 register (GCC's vector extensions: element-wise arithmetic, a scalar
+// operand broadcast, comparisons giving masks, `mask ? a : b` selecting per element). Not 8: GCC lowers a
+// vector of 8 doubles badly on AVX2, slower than the scalar loop (docs/performance.md).
+typedef double Vector4d __attribute__((vector_size(32)));
+
+namespace fast_math {
+
+// |x|, clearing the sign bit as std::fabs does.
+inline double abs(double x) { return std::fabs(x); }
+inline Vector4d abs(Vector4d x) {
+  using Bits = decltype(x < x);
+  return reinterpret_cast<Vector4d>(reinterpret_cast<Bits>(x) & (Bits{} + INT64_MAX));
+}
+
+// The constant c as a T: a double, or c in every element of a vector (0 + c, so not for c = -0).
+template <typename T>
+T constant(double c) {
+  return T{} + c;
+}
+
+// A product rounded on its own, never absorbed into an FMA, in a vector: the air data's loop over the
+// lanes, which the vectors replace, rounded the products tan_c lo and tan_c hi before adding them (its
+// selects were compiled as branches, which no FMA spans), so the vectors keep its bits. A double's
+// contraction is left to the compiler, as it always was.
+inline double rounded_in_lanes(double product) { return product; }
+inline Vector4d rounded_in_lanes(Vector4d product) { return __builtin_assoc_barrier(product); }
+
+}  // namespace fast_math
+
+// atan2(y, x), for a double or element-wise for a Vector4d.
+template <typename T>
+inline T atan2_kernel(T y, T x) {
+  using fast_math::constant;
   constexpr double kPiHalf = 1.57079632679489661923, kPiFull = 3.14159265358979323846;
   // Sector boundaries tan(pi/24), tan(3 pi/24), tan(5 pi/24); centres k pi/12 and their tangents.
   constexpr double kB1 = 0.131652497587395853, kB2 = 0.414213562373095049, kB3 = 0.767326987978960343;
   constexpr double kC1 = 0.261799387799149437, kC2 = 0.523598775598298873, kC3 = 0.785398163397448310;
   constexpr double kT1 = 0.267949192431122706, kT2 = 0.577350269189625765;
-  const double ax = std::fabs(x), ay = std::fabs(y);
-  const double hi = ax > ay ? ax : ay, lo = ax > ay ? ay : ax;
-  const bool s1 = lo > kB1 * hi, s2 = lo > kB2 * hi, s3 = lo > kB3 * hi;
-  const double tan_c = s3 ? 1.0 : s2 ? kT2 : s1 ? kT1 : 0.0;
-  const double centre = s3 ? kC3 : s2 ? kC2 : s1 ? kC1 : 0.0;
-  const double den = hi + tan_c * lo;
-  const double t = (lo - tan_c * hi) / (den > 0.0 ? den : 1.0);
+  const T ax = fast_math::abs(x), ay = fast_math::abs(y);
+  const T hi = ax > ay ? ax : ay, lo = ax > ay ? ay : ax;
+  const auto s1 = lo > kB1 * hi, s2 = lo > kB2 * hi, s3 = lo > kB3 * hi;
+  const T tan_c = s3 ? constant<T>(1.0) : s2 ? constant<T>(kT2) : s1 ? constant<T>(kT1) : constant<T>(0.0);
+  const T centre = s3 ? constant<T>(kC3) : s2 ? constant<T>(kC2) : s1 ? constant<T>(kC1) : constant<T>(0.0);
+  const T den = hi + fast_math::rounded_in_lanes(tan_c * lo);
+  const T t = (lo - fast_math::rounded_in_lanes(tan_c * hi)) / (den > 0.0 ? den : constant<T>(1.0));
   // The series in z = t^2 by Estrin's scheme (pairs, then pairs of pairs): a dependency chain of 5
   // multiply-adds instead of Horner's 9, which is most of this function's latency.
-  const double z = t * t, z2 = z * z, z4 = z2 * z2;
-  const double p01 = 1.0 + z * (-1.0 / 3), p23 = 1.0 / 5 + z * (-1.0 / 7);
-  const double p45 = 1.0 / 9 + z * (-1.0 / 11), p67 = 1.0 / 13 + z * (-1.0 / 15);
-  const double series = (p01 + z2 * p23) + z4 * ((p45 + z2 * p67) + z4 * (1.0 / 17));
-  double a = centre + t * series;
+  const T z = t * t, z2 = z * z, z4 = z2 * z2;
+  const T p01 = 1.0 + z * (-1.0 / 3), p23 = 1.0 / 5 + z * (-1.0 / 7);
+  const T p45 = 1.0 / 9 + z * (-1.0 / 11), p67 = 1.0 / 13 + z * (-1.0 / 15);
+  const T series = (p01 + z2 * p23) + z4 * ((p45 + z2 * p67) + z4 * (1.0 / 17));
+  T a = centre + t * series;
   a = ay > ax ? kPiHalf - a : a;
   a = x < 0.0 ? kPiFull - a : a;
   return y < 0.0 ? -a : a;

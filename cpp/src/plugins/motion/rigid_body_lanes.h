@@ -61,11 +61,12 @@ void lane_quat_normalize(State& s, int kQuat) {
   for (int k = 0; k < 4; ++k) s.col(kQuat + k) *= scale;
 }
 
-// Quaternion -> NED Euler angles (phi, theta, psi); the asin argument is clamped inside lane_asin.
+// Quaternion -> NED Euler angles (phi, theta, psi); the asin argument is clamped inside lane_asin. On
+// atan2's loop form, which the episodes' bits depend on (plugins/motion/lane_math.h).
 inline LaneVec3 lane_quat_to_euler(const Lane& e0, const Lane& e1, const Lane& e2, const Lane& e3) {
-  return {lane_atan2(2.0 * (e0 * e1 + e2 * e3), e0 * e0 + e3 * e3 - e1 * e1 - e2 * e2),
+  return {lane_atan2_loop(2.0 * (e0 * e1 + e2 * e3), e0 * e0 + e3 * e3 - e1 * e1 - e2 * e2),
           lane_asin(2.0 * (e0 * e2 - e1 * e3)),
-          lane_atan2(2.0 * (e0 * e3 + e1 * e2), e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3)};
+          lane_atan2_loop(2.0 * (e0 * e3 + e1 * e2), e0 * e0 + e1 * e1 - e2 * e2 - e3 * e3)};
 }
 
 // Writes lane l's NED position, velocity and Euler angles as the engine's ENU pos, vel and att
