@@ -30,11 +30,12 @@ inline Lane lane_atan2(const Lane& y, const Lane& x) {
   return a;
 }
 
-// atan2 in a loop of the double form over the lanes, which GCC 12 compiles scalar. The Euler angles the
-// motion models publish (once a step) keep it: inlined there, the loop's products come out contracted
-// otherwise than the vector form's, and the vector form moved the published pitch of some agents by an
-// ulp at the first step and with it every fixed-wing and quadrotor episode (measured: 21 of 24 episodes
-// of missions/*.xml, 3 seeds each), while it speeds up only this once-a-step call.
+// atan2 in a loop of the double form over the lanes, which GCC 12 compiles scalar on AVX2. The Euler
+// angles the motion models publish (once a step) keep it: inlined there, the loop rounds otherwise than
+// the vector form (GCC's FMA contraction depends on the code a kernel is inlined into), and the vector
+// form moved the published pitch of some agents by an ulp at the first step, and with it every
+// fixed-wing and quadrotor episode (21 of the 24 episodes of missions/*.xml, 3 seeds each), to speed up
+// a once-a-step call.
 inline Lane lane_atan2_loop(const Lane& y, const Lane& x) {
   Lane a;
   for (int l = 0; l < kLanes; ++l) a[l] = atan2_kernel(y[l], x[l]);
