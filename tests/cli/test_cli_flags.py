@@ -39,7 +39,8 @@ def test_the_train_subcommand_refuses_abbreviations_too(tmp_path):
     assert done.returncode == 2 and "unrecognized arguments: --episodes 3" in done.stderr
 
 
-BENCHMARK_ARGS = {"learning": ["small"]}
+# What a script requires before its flags are parsed (a positional, one of a required pair of options).
+BENCHMARK_ARGS = {"learning": ["small"], "episode_bits": ["--compare", "bits.json"]}
 
 
 # Every script, not the modules they share (bench_cli, cpu_timing), which have no command line of their own.
