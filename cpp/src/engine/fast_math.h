@@ -1,5 +1,5 @@
 // Kernels for atan2 and the cos and sin of 2 pi u, built from arithmetic and selects only. atan2 is
-// written once, for a double and for a native vector of 4 doubles (Vector4d): the controllers, `neural`
+// written once, for a double and for a register of doubles (NativeDoubles): the controllers, `neural`
 // and the Euler angles of the motion models' lanes call it on doubles, the fixed wing's air data on
 // vectors (plugins/motion/lane_math.h). GCC 12 compiles a loop of the double form over the lanes scalar,
 // with a branch per select (docs/performance.md, "The other stages, function by function"). The cos and
@@ -20,20 +20,19 @@
 #include <cmath>
 #include <cstdint>
 
+#include "engine/native_vector.h"
+
 namespace swarm {
 
-// A GCC vector of 4 doubles, one AVX2 register (GCC's vector extensions: element-wise arithmetic, a scalar
-// operand broadcast, comparisons giving masks, `mask ? a : b` selecting per element). Not 8: GCC lowers a
-// vector of 8 doubles badly on AVX2, slower than the scalar loop (docs/performance.md).
-typedef double Vector4d __attribute__((vector_size(32)));
-
+// The vector form runs on NativeDoubles, one register: on AVX2 a GCC vector of 8 doubles, wider than a
+// register, ran slower than the scalar loop (docs/performance.md).
 namespace fast_math {
 
 // |x|, clearing the sign bit as std::fabs does.
 inline double abs(double x) { return std::fabs(x); }
-inline Vector4d abs(Vector4d x) {
+inline NativeDoubles abs(NativeDoubles x) {
   using Bits = decltype(x < x);
-  return reinterpret_cast<Vector4d>(reinterpret_cast<Bits>(x) & (Bits{} + INT64_MAX));
+  return reinterpret_cast<NativeDoubles>(reinterpret_cast<Bits>(x) & (Bits{} + INT64_MAX));
 }
 
 // The constant c as a T: a double, or c in every element of a vector (0 + c, so not for c = -0).
@@ -47,11 +46,11 @@ T constant(double c) {
 // selects were compiled as branches, which no FMA spans), so the vectors keep its bits. A double's
 // contraction is left to the compiler, as it always was.
 inline double rounded_in_lanes(double product) { return product; }
-inline Vector4d rounded_in_lanes(Vector4d product) { return __builtin_assoc_barrier(product); }
+inline NativeDoubles rounded_in_lanes(NativeDoubles product) { return __builtin_assoc_barrier(product); }
 
 }  // namespace fast_math
 
-// atan2(y, x), for a double or element-wise for a Vector4d.
+// atan2(y, x), for a double or element-wise for NativeDoubles.
 template <typename T>
 inline T atan2_kernel(T y, T x) {
   using fast_math::constant;

@@ -14,4 +14,9 @@ constexpr int kNativeVectorBytes = 32, kVectorRegisters = 16;  // ymm
 constexpr int kNativeVectorBytes = 16, kVectorRegisters = 16;  // xmm (baseline x86-64)
 #endif
 
+// The widest vector of doubles one register holds, as a GCC vector extension type: arithmetic,
+// comparisons giving masks and `mask ? a : b` on it are single vector instructions.
+constexpr int kNativeDoubles = kNativeVectorBytes / sizeof(double);  // 8, 4 or 2
+typedef double NativeDoubles __attribute__((vector_size(kNativeVectorBytes)));
+
 }  // namespace swarm

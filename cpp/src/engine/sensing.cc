@@ -201,12 +201,10 @@ void query_grid(const TeamGrid& g, const Eigen::Vector3d& q, int exclude, double
 
 namespace {
 
-// The widest vector of doubles the target holds in one register, as the compiler's vector extension
-// (GCC): arithmetic, comparisons and `mask ? a : b` on it are single vector instructions. A wider vector
-// would not be: GCC keeps it in memory and lowers its selects to scalar code through the stack, which on
-// AVX2 made this scan (eight doubles) a fifth of the whole episode. Eigen 3.4 has no vectorized select.
-constexpr int kScanLanes = kNativeVectorBytes / sizeof(double);  // 8, 4 or 2
-typedef double Doubles __attribute__((vector_size(kScanLanes * sizeof(double))));
+// The scan runs on NativeDoubles (engine/native_vector.h). A wider vector would not be one register: GCC
+// keeps it in memory and lowers its selects to scalar code through the stack, which on AVX2 made this
+// scan (eight doubles) a fifth of the whole episode. Eigen 3.4 has no vectorized select.
+constexpr int kScanLanes = kNativeDoubles;
 
 // scan_lanes: up to kScanLanes observers (rows[0, n)) as the lanes of one vector. Each member's distance
 // to all of them is computed together and inserted into each lane's sorted list by selects, so no branch
@@ -221,10 +219,10 @@ template <int K>
 void scan_lanes(const TeamGrid& g, const Eigen::Matrix3Xd& pos, const int* rows, int n, double range2,
                 Neighbours* best) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  const Doubles inf = Doubles{} + kInf, limit = Doubles{} + range2;
+  const NativeDoubles inf = NativeDoubles{} + kInf, limit = NativeDoubles{} + range2;
   // Per lane: the observer, and its list of this grid's nearest (distance, row as a double), nearest
   // first, inf when empty. Spare lanes repeat the last observer and are not read back.
-  Doubles qx, qy, qz, self, dist[K], row[K];
+  NativeDoubles qx, qy, qz, self, dist[K], row[K];
   for (int l = 0; l < kScanLanes; ++l) {
     const int i = rows[l < n ? l : n - 1];
     qx[l] = pos(0, i), qy[l] = pos(1, i), qz[l] = pos(2, i), self[l] = i;
@@ -233,10 +231,10 @@ void scan_lanes(const TeamGrid& g, const Eigen::Matrix3Xd& pos, const int* rows,
   const double *mx = g.by_row.col(0).data(), *my = g.by_row.col(1).data(), *mz = g.by_row.col(2).data(),
                *mr = g.by_row.col(3).data();
   for (int s = 0; s < g.n_items; ++s) {
-    const Doubles r = Doubles{} + mr[s];
-    const Doubles dx = mx[s] - qx, dy = my[s] - qy, dz = mz[s] - qz;
-    const Doubles d = dx * dx + dy * dy + dz * dz;  // distance2's formula
-    const Doubles cand = (r == self) | (d > limit) ? inf : d;
+    const NativeDoubles r = NativeDoubles{} + mr[s];
+    const NativeDoubles dx = mx[s] - qx, dy = my[s] - qy, dz = mz[s] - qz;
+    const NativeDoubles d = dx * dx + dy * dy + dz * dz;  // distance2's formula
+    const NativeDoubles cand = (r == self) | (d > limit) ? inf : d;
     // Slot k takes slot k-1's entry if the candidate goes before that, else the candidate if it goes
     // before slot k's, else keeps its own. Updating from the last slot up reads only old entries.
     for (int k = K - 1; k > 0; --k) {

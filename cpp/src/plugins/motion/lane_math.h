@@ -1,6 +1,6 @@
 // Inverse trigonometry, and cos and sin of 2 pi u, on lanes. Eigen 3.4 vectorizes exp and sqrt for
 // doubles but not atan2, asin, cos or sin, and a libm call per lane would undo the packing, so the lanes
-// run the branch-free kernels of engine/fast_math.h: atan2 on native vectors of 4 lanes for the air data
+// run the branch-free kernels of engine/fast_math.h: atan2 on register-wide vectors for the air data
 // and in a loop over the lanes for the Euler angles, cos and sin in a loop. Accuracy
 // (tests/physics/test_lane_math.py): atan2 within 4 ulp of the exact angle, asin within 6, cos(2 pi u)
 // and sin(2 pi u) within 1.9e-16 absolute (derived in engine/fast_math.h), with FMA or without.
@@ -13,18 +13,17 @@
 
 namespace swarm {
 
-// atan2 on native vectors of 4 lanes: the fixed wing's air data, which its RK4 evaluates 4 times a
+// atan2 on vectors of as many lanes as a register holds (8, 4 or 2): the fixed wing's air data, which its RK4 evaluates 4 times a
 // substep, the largest cost of its step (docs/performance.md, "The other stages, function by function").
 // It gives the bits of the loop below on every input (tests/physics/test_lane_math.py).
 inline Lane lane_atan2(const Lane& y, const Lane& x) {
-  constexpr int kWidth = sizeof(Vector4d) / sizeof(double);
-  static_assert(kLanes % kWidth == 0, "a pack is whole vectors");
+  static_assert(kLanes % kNativeDoubles == 0, "a pack is whole vectors");
   Lane a;
-  for (int l = 0; l < kLanes; l += kWidth) {
-    Vector4d yv, xv;
+  for (int l = 0; l < kLanes; l += kNativeDoubles) {
+    NativeDoubles yv, xv;
     std::memcpy(&yv, y.data() + l, sizeof yv);
     std::memcpy(&xv, x.data() + l, sizeof xv);
-    const Vector4d av = atan2_kernel(yv, xv);
+    const NativeDoubles av = atan2_kernel(yv, xv);
     std::memcpy(a.data() + l, &av, sizeof av);
   }
   return a;
