@@ -30,6 +30,7 @@ from swarm_evolve.sim import Simulator
 
 ROOT = Path(__file__).resolve().parent.parent
 LANE_INPUTS = 2_000_000
+SEEDS = 3  # episodes per mission that --save records by default
 
 
 def lane_hashes() -> dict[str, str]:
@@ -56,8 +57,7 @@ def lane_hashes() -> dict[str, str]:
 
 
 def episode_hash(sim: Simulator, seed: int) -> str:
-    member = {name: np.asarray(sim.initial_params(name), dtype=np.float32) for name in sim.policies} or None
-    replay = sim.run(policies=member, seed=seed, record=True).replay
+    replay = sim.run(seed=seed, record=True).replay  # networks not given fly their seeded initial parameters
     digest = hashlib.sha256()
     for key in sorted(replay):
         digest.update(key.encode())
@@ -99,14 +99,18 @@ def read_saved(path: str) -> dict:
 def main() -> None:
     parser = Parser(description=__doc__.splitlines()[0])
     parser.add_argument("missions", nargs="*", help="mission files (default: missions/*.xml)")
-    parser.add_argument("--seeds", type=int, default=3, help="episodes per mission, seeds 0 to N - 1")
+    parser.add_argument("--seeds", type=int, help=f"episodes per mission, seeds 0 to N - 1 (default {SEEDS})")
     what = parser.add_mutually_exclusive_group(required=True)
     what.add_argument("--save", metavar="FILE.json", help="write this build's hashes")
     what.add_argument("--compare", metavar="FILE.json", help="compare this build's hashes with a --save")
     args = parser.parse_args()
+    if args.seeds is not None and args.seeds < 1:
+        parser.error(f"--seeds must be at least 1, got {args.seeds}")
+    if args.compare and (args.missions or args.seeds is not None):
+        parser.error("--compare runs the missions and seeds its file lists; missions and --seeds go with --save")
     if args.save:
         missions = args.missions or [str(p) for p in sorted((ROOT / "missions").glob("*.xml"))]
-        runs = {stored_path(mission): list(range(args.seeds)) for mission in missions}
+        runs = {stored_path(mission): list(range(args.seeds or SEEDS)) for mission in missions}
         hashes = {**lane_hashes(), **episode_hashes(runs)}
         Path(args.save).write_text(json.dumps({"build_isa": _core.BUILD_ISA, "runs": runs, "hashes": hashes},
                                               indent=1) + "\n")

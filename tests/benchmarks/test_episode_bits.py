@@ -47,5 +47,8 @@ def test_a_file_that_is_not_a_save_is_refused_in_one_line(tmp_path):
     done = bits("--compare", str(wrong), cwd=tmp_path)
     assert done.returncode == 2 and done.stderr.strip().splitlines() == [
         f"error: --compare {wrong}: runs.missions/base_attack.xml: expected a list of seeds (integers >= 0), got '0'"]
+    for flags in (["--save", "x.json", "--seeds", "0"], ["--compare", str(wrong), "--seeds", "2"]):
+        done = bits(*flags, cwd=tmp_path)
+        assert done.returncode == 2 and "Traceback" not in done.stderr and "--seeds" in done.stderr
     missing = bits("--compare", str(tmp_path / "absent.json"), cwd=tmp_path)
     assert missing.returncode == 2 and "Traceback" not in missing.stderr and "absent.json" in missing.stderr
